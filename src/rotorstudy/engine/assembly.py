@@ -1,0 +1,175 @@
+"""Assembly of the global matrices of an engine, in one place.
+
+``assemble`` turns an :class:`~rotorstudy.engine.model.Engine` into the
+matrices of
+
+    M q'' + (C + sum_s Omega_s G_s) q' + K q = f_gravity + f_unbalance(t) + B g(B^T q, B^T q', t)
+
+with ``Omega_s`` the spin speed of spool ``s`` (rad/s) and ``g`` the forces of
+the nonlinear links in their relative coordinates (``B`` maps them).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .elements import BEAM_DIRECTIONS, POINT_DIRECTIONS, Spring
+from .model import Engine
+
+
+@dataclass(frozen=True)
+class DofMap:
+    """Names every DOF: ``keys[i] == (node, direction)``."""
+
+    keys: tuple
+
+    @property
+    def n(self) -> int:
+        return len(self.keys)
+
+    def index(self, node: int, direction: str) -> int:
+        return self._lookup[(node, direction)]
+
+    def indices(self, keys) -> np.ndarray:
+        return np.array([self._lookup[k] for k in keys], dtype=np.int64)
+
+    def __post_init__(self):
+        object.__setattr__(self, "_lookup", {k: i for i, k in enumerate(self.keys)})
+
+    def labels(self) -> list:
+        return [f"{n}:{d}" for n, d in self.keys]
+
+
+def build_dofmap(engine: Engine) -> DofMap:
+    """Beam nodes first (4 DOFs each, by node id), then point masses (2 DOFs)."""
+    keys = [(n, d) for n in sorted(engine.beam_nodes) for d in BEAM_DIRECTIONS]
+    keys += [(p.node, d) for p in sorted(engine.point_masses, key=lambda p: p.node) for d in POINT_DIRECTIONS]
+    return DofMap(tuple(keys))
+
+
+@dataclass
+class Assembly:
+    """Global matrices and link tables of an engine (SI units).
+
+    Attributes
+    ----------
+    M, K, C : ndarray
+        Mass (kg), stiffness (N/m) and damping (N s/m) matrices; ``C`` holds
+        the Rayleigh damping of each component and the spring dampers.
+    G : dict
+        Gyroscopic matrix per rad/s for each spool name.
+    f_gravity : ndarray
+        Consistent gravity load, N.
+    dofs : DofMap
+    bearings_linear : bool
+        Whether the bearings are included in ``K`` as linear springs.
+    """
+
+    engine: Engine
+    dofs: DofMap
+    M: np.ndarray
+    K: np.ndarray
+    C: np.ndarray
+    G: dict
+    f_gravity: np.ndarray
+    bearings_linear: bool
+    K_components: dict = field(default_factory=dict, repr=False)
+
+    def gyroscopic(self, spool_speeds: dict) -> np.ndarray:
+        """``sum_s Omega_s G_s`` for the given spool speeds (rad/s)."""
+        out = np.zeros_like(self.M)
+        for name, omega in spool_speeds.items():
+            out += omega * self.G[name]
+        return out
+
+    def translation_pair(self, node: int) -> np.ndarray:
+        """Indices of the ``x`` and ``y`` DOFs of a node."""
+        return self.dofs.indices([(node, "x"), (node, "y")])
+
+
+def _scatter(target: np.ndarray, dof_idx: np.ndarray, local: np.ndarray) -> None:
+    target[np.ix_(dof_idx, dof_idx)] += local
+
+
+def assemble(engine: Engine, bearings_linear: bool = False, spring_overrides: dict | None = None) -> Assembly:
+    """Assemble the global matrices of an engine.
+
+    Parameters
+    ----------
+    engine : Engine
+    bearings_linear : bool
+        If true, each bearing is a linear spring (its ``linear_stiffness``)
+        between rotor and outer ring, as in the paper's Section 3 and 4.2.1;
+        otherwise bearings are nonlinear links and not part of ``K``.
+    spring_overrides : dict, optional
+        ``{spring_name: {"kx": .., "ky": .., "cx": .., "cy": ..}}`` replacing values.
+
+    Returns
+    -------
+    Assembly
+    """
+    dofs = build_dofmap(engine)
+    n = dofs.n
+    M = np.zeros((n, n))
+    K = np.zeros((n, n))
+    C = np.zeros((n, n))
+    G = {s: np.zeros((n, n)) for s in engine.spools}
+
+    disks_by_node = {d.node: d for d in engine.disks}
+    for comp in engine.components:
+        Mc = np.zeros((n, n))
+        Kc = np.zeros((n, n))
+        for el in comp.elements:
+            idx = dofs.indices(el.dofs)
+            _scatter(Mc, idx, el.M())
+            _scatter(Kc, idx, el.K())
+            if comp.spool is not None:
+                _scatter(G[comp.spool], idx, el.G())
+        for node in comp.nodes:
+            d = disks_by_node.get(node)
+            if d is None:
+                continue
+            idx = dofs.indices(d.dofs)
+            _scatter(Mc, idx, d.M())
+            if comp.spool is not None:
+                _scatter(G[comp.spool], idx, d.G())
+        M += Mc
+        K += Kc
+        C += comp.rayleigh_alpha * Mc + comp.rayleigh_beta * Kc
+
+    for p in engine.point_masses:
+        _scatter(M, dofs.indices(p.dofs), p.M())
+
+    springs = list(engine.springs)
+    if spring_overrides:
+        by_name = {s.name: s for s in springs}
+        for name, vals in spring_overrides.items():
+            if name not in by_name:
+                raise KeyError(f"spring override {name!r}: no such spring; allowed: {', '.join(by_name)}")
+            s = by_name[name]
+            by_name[name] = Spring(nodes=s.nodes, name=s.name, **{**{"kx": s.kx, "ky": s.ky, "cx": s.cx, "cy": s.cy}, **vals})
+        springs = [by_name[s.name] for s in springs]
+    if bearings_linear:
+        springs += [
+            Spring(nodes=(b.rotor, b.ring), kx=b.linear_stiffness, ky=b.linear_stiffness, name=b.name)
+            for b in engine.bearings
+        ]
+    for s in springs:
+        idx = dofs.indices(s.dofs)
+        _scatter(K, idx, s.K())
+        _scatter(C, idx, s.C())
+
+    f_gravity = np.zeros(n)
+    if engine.gravity:
+        field_ = np.zeros(n)
+        gx, gy = engine.gravity_direction
+        for i, (node, d) in enumerate(dofs.keys):
+            if d == "x":
+                field_[i] = gx
+            elif d == "y":
+                field_[i] = gy
+        f_gravity = engine.gravity * (M @ field_)
+
+    return Assembly(engine=engine, dofs=dofs, M=M, K=K, C=C, G=G, f_gravity=f_gravity,
+                    bearings_linear=bearings_linear)

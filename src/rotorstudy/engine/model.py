@@ -1,0 +1,533 @@
+"""Read, validate and represent an engine description (YAML).
+
+The file format is documented in ``config/README.md`` and its structure is
+fixed by ``engine.schema.yaml`` beside this module. :func:`load_engine` checks
+the schema first and then what a schema cannot express: node references,
+duplicate nodes, inner diameters below outer ones, and that every component is
+connected to something. Every error names the file, the key and what is
+allowed, and nothing is computed from a file that fails.
+"""
+from __future__ import annotations
+
+import copy
+import hashlib
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+import jsonschema
+import numpy as np
+import yaml
+
+from ..yamlio import load_yaml
+
+from .elements import BeamElement, Disk, PointMass, Spring
+
+
+class EngineError(ValueError):
+    """An engine description that cannot be used; the message names file and key."""
+
+
+def _schema() -> dict:
+    text = resources.files("rotorstudy.engine").joinpath("engine.schema.yaml").read_text()
+    return yaml.safe_load(text)
+
+
+def _key_path(path) -> str:
+    out = ""
+    for p in path:
+        out += f"[{p}]" if isinstance(p, int) else (f".{p}" if out else str(p))
+    return out or "<top level>"
+
+
+def validate_against_schema(doc: dict, schema: dict, filename: str, error_cls=ValueError) -> None:
+    """Raise ``error_cls`` naming file, key and rule for the first schema violation."""
+    validator = jsonschema.Draft202012Validator(schema)
+    errors = sorted(validator.iter_errors(doc), key=lambda e: list(e.absolute_path))
+    if not errors:
+        return
+    err = errors[0]
+    key = _key_path(err.absolute_path)
+    rule = err.validator
+    detail = err.message
+    if rule == "additionalProperties":
+        allowed = sorted(err.schema.get("properties", {}).keys())
+        detail = f"{err.message}; allowed keys: {', '.join(allowed)}"
+    elif rule in ("exclusiveMinimum", "minimum", "maximum", "exclusiveMaximum"):
+        bound = err.validator_value
+        words = {"exclusiveMinimum": "> ", "minimum": ">= ", "maximum": "<= ", "exclusiveMaximum": "< "}
+        detail = f"value {err.instance!r} is out of range; allowed: {words[rule]}{bound}"
+    raise error_cls(f"{filename}: {key}: {detail}")
+
+
+@dataclass
+class BearingLink:
+    """Rolling bearing between a rotor node and its outer ring (SI units)."""
+
+    name: str
+    rotor: int
+    ring: int
+    spool: str
+    n_rolling: int
+    c_b: float
+    clearance: float
+    r_inner: float
+    r_outer: float
+    exponent: float
+    linear_stiffness: float
+
+    @property
+    def cage_ratio(self) -> float:
+        """Cage speed over shaft speed, ``R_i / (R_o + R_i)`` (eq 5)."""
+        return self.r_inner / (self.r_outer + self.r_inner)
+
+    @property
+    def vc_order(self) -> float:
+        """Varying-compliance order ``B_n = N_b R_i / (R_o + R_i)`` (eq 30)."""
+        return self.n_rolling * self.cage_ratio
+
+
+@dataclass
+class SFDLink:
+    """Squeeze-film damper between an outer ring and the housing (SI units)."""
+
+    name: str
+    ring: int
+    housing: int
+    mu: float
+    radius: float
+    length: float
+    clearance: float
+
+
+@dataclass
+class RubLink:
+    """Blade-casing rub between a bladed disk node and a casing node (SI, radians)."""
+
+    name: str
+    disk: int
+    casing: int
+    spool: str
+    n_blades: int
+    k_c: float
+    friction: float
+    gap: float
+    depth: float
+    angle: float
+    half_width: float
+
+
+@dataclass
+class Component:
+    name: str
+    nodes: list
+    spool: str | None
+    z: np.ndarray
+    elements: list
+    rayleigh_alpha: float
+    rayleigh_beta: float
+
+
+@dataclass
+class Engine:
+    """A validated engine: elements, links and spools, all in SI units."""
+
+    name: str
+    path: str
+    sha256: str
+    spools: dict
+    components: list
+    disks: list
+    point_masses: list
+    point_mass_names: dict
+    springs: list
+    bearings: list
+    sfds: list
+    rubs: list
+    gravity: float
+    gravity_direction: tuple
+    node_z: dict
+    node_component: dict
+    document: dict = field(repr=False)
+
+    @property
+    def beam_nodes(self) -> list:
+        return [n for c in self.components for n in c.nodes]
+
+    def spring(self, name: str) -> Spring:
+        for s in self.springs:
+            if s.name == name:
+                return s
+        raise KeyError(f"{self.path}: no spring named {name!r}; springs: {[s.name for s in self.springs]}")
+
+    def spool_of_node(self, node: int) -> str | None:
+        comp = self.node_component.get(node)
+        return None if comp is None else comp.spool
+
+
+def load_engine(path, overrides: dict | None = None) -> Engine:
+    """Read and validate an engine YAML file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The engine file.
+    overrides : dict, optional
+        Values that replace those of the file before validation, keyed by
+        section and entry name, e.g. ``{"springs": {"cage1": {"kx": 5e7}}}``
+        or ``{"bearings": {"*": {"clearance": 1e-5}}}`` (``*``: every entry).
+
+    Returns
+    -------
+    Engine
+    """
+    path = Path(path)
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise EngineError(f"{path}: cannot read engine file: {exc}") from exc
+    try:
+        doc = load_yaml(raw)
+    except yaml.YAMLError as exc:
+        raise EngineError(f"{path}: not valid YAML: {exc}") from exc
+    if not isinstance(doc, dict):
+        raise EngineError(f"{path}: <top level>: expected a mapping of engine sections")
+    if overrides:
+        doc = apply_overrides(doc, overrides, str(path))
+    return build_engine(doc, str(path), hashlib.sha256(raw).hexdigest())
+
+
+def apply_overrides(doc: dict, overrides: dict, filename: str) -> dict:
+    """Return a copy of ``doc`` with named entries' values replaced."""
+    doc = copy.deepcopy(doc)
+    for section, entries in overrides.items():
+        items = doc.get(section)
+        if not isinstance(items, list):
+            raise EngineError(f"{filename}: override of {section!r}: the engine has no such list section")
+        names = [it.get("name") for it in items]
+        for name, values in entries.items():
+            targets = items if name == "*" else [it for it in items if it.get("name") == name]
+            if not targets:
+                raise EngineError(
+                    f"{filename}: override {section}.{name}: no such entry; allowed: {', '.join(map(str, names))}"
+                )
+            for it in targets:
+                for k, v in values.items():
+                    if k not in it:
+                        raise EngineError(
+                            f"{filename}: override {section}.{name}.{k}: no such key; "
+                            f"allowed: {', '.join(sorted(x for x in it if x != 'source'))}"
+                        )
+                    it[k] = v
+                    src = it.get("source")
+                    note = "overridden by the case"
+                    if isinstance(src, dict):
+                        src[k] = note
+                    else:
+                        it["source"] = {"*": str(src), k: note}
+    return doc
+
+
+def _check_sources(doc: dict, filename: str) -> None:
+    """Every entry with numbers must say where they come from."""
+    sections = ["disks", "point_masses", "springs", "bearings", "sfds", "rubs"]
+    for sec in sections:
+        for i, it in enumerate(doc.get(sec, []) or []):
+            _check_entry_source(it, f"{sec}[{i}]", filename)
+    for ci, comp in enumerate(doc["components"]):
+        _check_entry_source(comp["material"], f"components[{ci}].material", filename)
+        for ei, el in enumerate(comp["elements"]):
+            _check_entry_source(el, f"components[{ci}].elements[{ei}]", filename)
+
+
+def _check_entry_source(entry: dict, key: str, filename: str) -> None:
+    src = entry.get("source")
+    if src is None:
+        raise EngineError(f"{filename}: {key}.source: missing; every value must carry its source")
+    if isinstance(src, dict) and "*" not in src:
+        numeric = [k for k, v in entry.items() if isinstance(v, (int, float)) and not isinstance(v, bool)]
+        missing = [k for k in numeric if k not in src]
+        if missing:
+            raise EngineError(
+                f"{filename}: {key}.source: no source for {', '.join(missing)}; "
+                "give a string for all values, a '*' default, or one per key"
+            )
+
+
+def apply_calibration(doc: dict, filename: str) -> dict:
+    """Multiply the listed values by the calibration factors of the file."""
+    cal = doc.get("calibration")
+    if not cal:
+        return doc
+    doc = copy.deepcopy(doc)
+    comps = {c["name"]: c for c in doc["components"]}
+    springs = {s["name"]: s for s in doc.get("springs", []) or []}
+    for fname, factor in cal["factors"].items():
+        value = factor["value"]
+        for cname in factor.get("components", []):
+            if cname not in comps:
+                raise EngineError(
+                    f"{filename}: calibration.factors.{fname}.components: unknown component {cname!r}; "
+                    f"allowed: {', '.join(comps)}"
+                )
+            for el in comps[cname]["elements"]:
+                for k in factor["keys"]:
+                    if k in el:
+                        el[k] = el[k] * value
+        for sname in factor.get("springs", []):
+            if sname not in springs:
+                raise EngineError(
+                    f"{filename}: calibration.factors.{fname}.springs: unknown spring {sname!r}; "
+                    f"allowed: {', '.join(springs)}"
+                )
+            for k in factor["keys"]:
+                if k in springs[sname]:
+                    springs[sname][k] = springs[sname][k] * value
+    return doc
+
+
+def build_engine(doc: dict, filename: str = "<engine>", sha256: str = "") -> Engine:
+    """Validate an engine document (already parsed) and build its elements."""
+    validate_against_schema(doc, _schema(), filename, EngineError)
+    _check_sources(doc, filename)
+    doc = apply_calibration(doc, filename)
+
+    spools = {name: float(s["speed_ratio"]) for name, s in doc["spools"].items()}
+
+    node_owner: dict[int, str] = {}
+
+    def claim(node: int, owner: str, key: str) -> None:
+        if node in node_owner:
+            raise EngineError(
+                f"{filename}: {key}: node {node} is already defined by {node_owner[node]}; "
+                "each node id must be unique"
+            )
+        node_owner[node] = owner
+
+    components = []
+    node_z: dict[int, float] = {}
+    node_component: dict[int, Component] = {}
+    for ci, c in enumerate(doc["components"]):
+        key = f"components[{ci}]"
+        nodes = list(c["nodes"])
+        if len(c["elements"]) != len(nodes) - 1:
+            raise EngineError(
+                f"{filename}: {key}.elements: {len(c['elements'])} elements for {len(nodes)} nodes; "
+                f"allowed: exactly {len(nodes) - 1} (element i joins nodes i and i+1)"
+            )
+        for ni, n in enumerate(nodes):
+            claim(n, f"component {c['name']}", f"{key}.nodes[{ni}]")
+        spool = c.get("spool")
+        if spool is not None and spool not in spools:
+            raise EngineError(
+                f"{filename}: {key}.spool: unknown spool {spool!r}; allowed: {', '.join(spools)}"
+            )
+        mat = c["material"]
+        elements = []
+        z = [float(c.get("z0", 0.0))]
+        for ei, el in enumerate(c["elements"]):
+            ekey = f"{key}.elements[{ei}]"
+            if not el["id"] < el["od"]:
+                raise EngineError(
+                    f"{filename}: {ekey}.id: inner diameter {el['id']} m is not below the outer "
+                    f"diameter {el['od']} m; allowed: 0 <= id < od"
+                )
+            props = {}
+            for p in ("E", "nu", "rho"):
+                if p in el:
+                    props[p] = el[p]
+                elif p in mat:
+                    props[p] = mat[p]
+                else:
+                    raise EngineError(f"{filename}: {ekey}.{p}: missing and no component material default")
+            elements.append(
+                BeamElement(
+                    nodes=(nodes[ei], nodes[ei + 1]),
+                    length=float(el["length"]),
+                    od=float(el["od"]),
+                    id_=float(el["id"]),
+                    E=float(props["E"]),
+                    nu=float(props["nu"]),
+                    rho=float(props["rho"]),
+                    spinning=spool is not None,
+                )
+            )
+            z.append(z[-1] + float(el["length"]))
+        ray = c.get("rayleigh", {"alpha": 0.0, "beta": 0.0})
+        comp = Component(
+            name=c["name"],
+            nodes=nodes,
+            spool=spool,
+            z=np.array(z),
+            elements=elements,
+            rayleigh_alpha=float(ray["alpha"]),
+            rayleigh_beta=float(ray["beta"]),
+        )
+        components.append(comp)
+        for n, zz in zip(nodes, z):
+            node_z[n] = zz
+            node_component[n] = comp
+
+    beam_nodes = set(node_component)
+
+    def need_beam_node(n, key):
+        if n not in beam_nodes:
+            raise EngineError(
+                f"{filename}: {key}: unknown node {n}; allowed: a node of a beam component "
+                f"({min(beam_nodes)}..{max(beam_nodes)})"
+            )
+
+    disks = []
+    for di, d in enumerate(doc.get("disks", []) or []):
+        need_beam_node(d["node"], f"disks[{di}].node")
+        disks.append(
+            Disk(
+                node=d["node"],
+                mass=float(d["mass"]),
+                Id=float(d["Id"]),
+                Ip=float(d["Ip"]),
+                spinning=node_component[d["node"]].spool is not None,
+            )
+        )
+
+    point_masses = []
+    pm_names = {}
+    for pi, p in enumerate(doc.get("point_masses", []) or []):
+        claim(p["node"], f"point mass {p['name']}", f"point_masses[{pi}].node")
+        point_masses.append(PointMass(node=p["node"], mass=float(p["mass"])))
+        pm_names[p["node"]] = p["name"]
+        node_z[p["node"]] = float(p.get("z", np.nan))
+    all_nodes = set(node_owner)
+
+    def need_node(n, key, kinds="a defined node"):
+        if n not in all_nodes:
+            raise EngineError(
+                f"{filename}: {key}: unknown node {n}; allowed: {kinds} "
+                f"({', '.join(map(str, sorted(all_nodes)))})"
+            )
+
+    names_seen: dict[str, str] = {}
+
+    def unique_name(name, key):
+        if name in names_seen:
+            raise EngineError(f"{filename}: {key}: name {name!r} is used twice ({names_seen[name]}); names must be unique")
+        names_seen[name] = key
+
+    springs = []
+    edges = []
+    for si, s in enumerate(doc.get("springs", []) or []):
+        key = f"springs[{si}]"
+        unique_name(s["name"], f"{key}.name")
+        a, b = s["nodes"]
+        if a == "ground":
+            a, b = b, a
+        if a == "ground":
+            raise EngineError(f"{filename}: {key}.nodes: both ends are ground; allowed: at least one node")
+        need_node(a, f"{key}.nodes")
+        if b != "ground":
+            need_node(b, f"{key}.nodes")
+            if a == b:
+                raise EngineError(f"{filename}: {key}.nodes: both ends are node {a}; allowed: two different nodes")
+        springs.append(
+            Spring(
+                nodes=(a, None if b == "ground" else b),
+                kx=float(s["kx"]),
+                ky=float(s["ky"]),
+                cx=float(s.get("cx", 0.0)),
+                cy=float(s.get("cy", 0.0)),
+                name=s["name"],
+            )
+        )
+        edges.append((a, "ground" if b == "ground" else b))
+
+    bearings = []
+    for bi, b in enumerate(doc.get("bearings", []) or []):
+        key = f"bearings[{bi}]"
+        unique_name(b["name"], f"{key}.name")
+        need_beam_node(b["rotor"], f"{key}.rotor")
+        need_node(b["ring"], f"{key}.ring")
+        spool = node_component[b["rotor"]].spool
+        if spool is None:
+            raise EngineError(f"{filename}: {key}.rotor: node {b['rotor']} is not on a spinning component")
+        if b["r_outer"] <= b["r_inner"]:
+            raise EngineError(f"{filename}: {key}.r_outer: {b['r_outer']} m; allowed: > r_inner ({b['r_inner']} m)")
+        bearings.append(
+            BearingLink(
+                name=b["name"], rotor=b["rotor"], ring=b["ring"], spool=spool,
+                n_rolling=int(b["n_rolling"]), c_b=float(b["c_b"]), clearance=float(b["clearance"]),
+                r_inner=float(b["r_inner"]), r_outer=float(b["r_outer"]), exponent=float(b["exponent"]),
+                linear_stiffness=float(b["linear_stiffness"]),
+            )
+        )
+        edges.append((b["rotor"], b["ring"]))
+
+    sfds = []
+    for fi, f in enumerate(doc.get("sfds", []) or []):
+        key = f"sfds[{fi}]"
+        unique_name(f["name"], f"{key}.name")
+        need_node(f["ring"], f"{key}.ring")
+        need_node(f["housing"], f"{key}.housing")
+        sfds.append(
+            SFDLink(name=f["name"], ring=f["ring"], housing=f["housing"], mu=float(f["mu"]),
+                    radius=float(f["radius"]), length=float(f["length"]), clearance=float(f["clearance"]))
+        )
+        edges.append((f["ring"], f["housing"]))
+
+    rubs = []
+    for ri, r in enumerate(doc.get("rubs", []) or []):
+        key = f"rubs[{ri}]"
+        unique_name(r["name"], f"{key}.name")
+        need_beam_node(r["disk"], f"{key}.disk")
+        need_beam_node(r["casing"], f"{key}.casing")
+        spool = node_component[r["disk"]].spool
+        if spool is None:
+            raise EngineError(f"{filename}: {key}.disk: node {r['disk']} is not on a spinning component")
+        rubs.append(
+            RubLink(
+                name=r["name"], disk=r["disk"], casing=r["casing"], spool=spool,
+                n_blades=int(r["n_blades"]), k_c=float(r["k_c"]), friction=float(r["friction"]),
+                gap=float(r["gap"]), depth=float(r["depth"]), angle=np.deg2rad(float(r["angle_deg"])),
+                half_width=np.deg2rad(float(r["half_width_deg"])),
+            )
+        )
+        edges.append((r["disk"], r["casing"]))
+
+    _check_connected(components, point_masses, pm_names, edges, filename)
+
+    grav = doc.get("gravity", {"g": 0.0})
+    direction = tuple(float(v) for v in grav.get("direction", (0.0, -1.0)))
+    norm = float(np.hypot(*direction))
+    if norm == 0:
+        raise EngineError(f"{filename}: gravity.direction: zero vector; allowed: a non-zero (x, y) direction")
+
+    return Engine(
+        name=doc["name"], path=filename, sha256=sha256, spools=spools, components=components,
+        disks=disks, point_masses=point_masses, point_mass_names=pm_names, springs=springs,
+        bearings=bearings, sfds=sfds, rubs=rubs, gravity=float(grav["g"]),
+        gravity_direction=(direction[0] / norm, direction[1] / norm), node_z=node_z,
+        node_component=node_component, document=doc,
+    )
+
+
+def _check_connected(components, point_masses, pm_names, edges, filename):
+    """Every component and point mass must be tied to something else."""
+    owner = {}
+    for c in components:
+        for n in c.nodes:
+            owner[n] = f"component {c.name}"
+    for p in point_masses:
+        owner[p.node] = f"point mass {pm_names[p.node]}"
+    touched: dict[str, set] = {o: set() for o in set(owner.values())}
+    for a, b in edges:
+        oa = owner[a]
+        ob = "ground" if b == "ground" else owner[b]
+        if oa != ob:
+            touched[oa].add(ob)
+            if ob != "ground":
+                touched[ob].add(oa)
+    lonely = [o for o, t in touched.items() if not t]
+    if len(touched) > 1 and lonely:
+        raise EngineError(
+            f"{filename}: {lonely[0]}: connected to nothing; allowed: a component tied to another "
+            "component or to ground by a spring, bearing, SFD or rub link"
+        )
