@@ -1,0 +1,257 @@
+"""Numba kernels of the nonlinear link forces (SI units, radians).
+
+Each kernel returns the force on the *first* body of its relative coordinate
+and the derivatives the implicit integrator needs. All are small pure
+functions of scalars; rolling elements and blades are stepped round with
+angle-addition recurrences instead of one ``sin``/``cos`` pair each.
+
+The readable references that the tests compare against are in
+:mod:`rotorstudy.forces.reference`.
+"""
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+TWO_PI = 2.0 * math.pi
+
+
+@njit(cache=True)
+def _power(d, exponent):
+    if exponent == 1.5:
+        return d * math.sqrt(d)
+    return math.pow(d, exponent)
+
+
+@njit(cache=True)
+def bearing_kernel(x, y, cage_angle, n_rolling, c_b, clearance, exponent):
+    """Hertz contact force of a rolling bearing on the rotor, and its stiffness.
+
+    Parameters
+    ----------
+    x, y : float
+        Rotor minus outer ring displacement, m.
+    cage_angle : float
+        Angle of the first rolling element, rad (``omega_cage * t``).
+    n_rolling : int
+    c_b : float
+        Hertz contact stiffness, N/m**exponent.
+    clearance : float
+        Radial clearance, m.
+    exponent : float
+        1.5 (ball) or 10/9 (roller).
+
+    Returns
+    -------
+    fx, fy : float
+        Force on the rotor, N (the outer ring receives the opposite).
+    kxx, kxy, kyy : float
+        Tangent stiffness ``-d(fx, fy)/d(x, y)``, N/m (symmetric).
+    """
+    step = TWO_PI / n_rolling
+    cs, sn = math.cos(step), math.sin(step)
+    c, s = math.cos(cage_angle), math.sin(cage_angle)
+    fx = 0.0
+    fy = 0.0
+    kxx = 0.0
+    kxy = 0.0
+    kyy = 0.0
+    for _ in range(n_rolling):
+        d = x * c + y * s - clearance
+        if d > 0.0:
+            p = c_b * _power(d, exponent)
+            fx -= p * c
+            fy -= p * s
+            k = exponent * p / d
+            kxx += k * c * c
+            kxy += k * c * s
+            kyy += k * s * s
+        c, s = c * cs - s * sn, s * cs + c * sn
+    return fx, fy, kxx, kxy, kyy
+
+
+@njit(cache=True)
+def _g1_antiderivative(alpha, eps, root, ratio):
+    """Continuous antiderivative of ``1 / (1 - eps cos alpha)``."""
+    h = 0.5 * alpha
+    m = math.floor(h / math.pi + 0.5)
+    hr = h - m * math.pi
+    return 2.0 / root * (math.atan2(ratio * math.sin(hr), math.cos(hr)) + m * math.pi)
+
+
+@njit(cache=True)
+def _sommerfeld_series(eps, ca, sa, cb, sb, length):
+    """``I_cc, I_cs, I_ss`` over ``[a, b]`` from the binomial series (small eps).
+
+    ``(1 - eps c)^-3 = sum_k (k+1)(k+2)/2 eps^k c^k`` with the moments
+    ``C_m = int cos^m`` from the reduction recurrence
+    ``C_m = [cos^(m-1) sin]/m + (m-1)/m C_(m-2)`` and
+    ``int sin cos^m = -[cos^(m+1)]/(m+1)``. Sixteen terms: error below
+    ``0.05**16`` relative.
+    """
+    c_k = length  # C_k
+    c_k1 = sb - sa  # C_(k+1)
+    qa = ca  # cos(a)**(k+1)
+    qb = cb
+    icc = 0.0
+    ics = 0.0
+    iss = 0.0
+    ek = 1.0
+    for k in range(16):
+        c_k2 = (qb * sb - qa * sa) / (k + 2) + (k + 1) / (k + 2) * c_k
+        t = 0.5 * (k + 1) * (k + 2) * ek
+        icc += t * c_k2
+        ics -= t * (qb * cb - qa * ca) / (k + 2)
+        iss += t * (c_k - c_k2)
+        c_k, c_k1 = c_k1, c_k2
+        qa *= ca
+        qb *= cb
+        ek *= eps
+    return icc, ics, iss
+
+
+@njit(cache=True)
+def sommerfeld_integrals(eps, a, b):
+    """Closed-form ``int_a^b (cos^2, sin cos, sin^2) / (1 - eps cos)^3``.
+
+    Valid for any interval and ``0 <= eps < 1``. For ``eps < 0.05`` a
+    16-term binomial series is used (the closed form cancels there).
+    """
+    ca, sa = math.cos(a), math.sin(a)
+    cb, sb = math.cos(b), math.sin(b)
+    length = b - a
+    if eps < 0.05:
+        return _sommerfeld_series(eps, ca, sa, cb, sb, length)
+    root = math.sqrt(1.0 - eps * eps)
+    ratio = math.sqrt((1.0 + eps) / (1.0 - eps))
+    s2 = root * root
+    wa = 1.0 - eps * ca
+    wb = 1.0 - eps * cb
+    g1 = _g1_antiderivative(b, eps, root, ratio) - _g1_antiderivative(a, eps, root, ratio)
+    g2 = eps * (sb / wb - sa / wa) / s2 + g1 / s2
+    g3 = eps * (sb / (wb * wb) - sa / (wa * wa)) / (2.0 * s2) + 1.5 * g2 / s2 - 0.5 * g1 / s2
+    e2 = eps * eps
+    icc = (g3 - 2.0 * g2 + g1) / e2
+    ics = ((-0.5 / (wb * wb) + 1.0 / wb) - (-0.5 / (wa * wa) + 1.0 / wa)) / e2
+    iss = g3 - icc
+    return icc, ics, iss
+
+
+@njit(cache=True)
+def sfd_kernel(x, y, vx, vy, mu, radius, length, clearance):
+    """Short-bearing pi-film squeeze-film force on the outer ring.
+
+    Reynolds' short-bearing pressure for a non-rotating journal is
+    ``p = 6 mu (L^2/4 - z^2) (vx cos t + vy sin t) / h^3`` with
+    ``h = C - x cos t - y sin t``; the film carries it only where it is
+    positive (film thinning, ``|t - psi| < pi/2`` around the velocity
+    direction ``psi``), so the force is ``F = -D v`` with the symmetric,
+    positive semi-definite film damping matrix
+    ``D = mu R L^3 / C^3 int n n^T / (1 - eps cos(t - phi))^3 dt`` over that
+    half. The boundary terms of the moving half vanish (p = 0 there), so
+    ``dF/dv = -D`` exactly.
+
+    Parameters
+    ----------
+    x, y, vx, vy : float
+        Outer ring minus housing displacement (m) and velocity (m/s).
+    mu : float
+        Oil viscosity, Pa s.
+    radius, length, clearance : float
+        Damper radius, length and radial clearance, m.
+
+    Returns
+    -------
+    fx, fy : float
+        Force on the ring, N (the housing receives the opposite).
+    dxx, dxy, dyy : float
+        Film damping matrix ``D``, N s/m.
+    eps : float
+        Eccentricity ratio. For ``eps >= 1`` (ring on the housing) the film
+        model does not apply: all outputs but ``eps`` are NaN and the caller
+        must stop (the integrator reports it with the case and speed).
+    """
+    r = math.sqrt(x * x + y * y)
+    eps = r / clearance
+    if eps >= 1.0:
+        nan = math.nan
+        return nan, nan, nan, nan, nan, eps
+    if r > 0.0:
+        cphi, sphi = x / r, y / r
+    else:
+        cphi, sphi = 1.0, 0.0
+    v = math.sqrt(vx * vx + vy * vy)
+    if v > 0.0:
+        cpsi, spsi = vx / v, vy / v
+    else:  # no squeeze: take the half a forward whirl would press
+        cpsi, spsi = -sphi, cphi
+    # velocity direction relative to the eccentricity direction
+    crel = cpsi * cphi + spsi * sphi
+    srel = spsi * cphi - cpsi * sphi
+    rel = math.atan2(srel, crel)
+    icc, ics, iss = sommerfeld_integrals(eps, rel - 0.5 * math.pi, rel + 0.5 * math.pi)
+    scale = mu * radius * length**3 / clearance**3
+    # rotate the eccentric-frame matrix [[icc, ics], [ics, iss]] by phi
+    c2 = cphi * cphi
+    s2 = sphi * sphi
+    cs = cphi * sphi
+    dxx = scale * (c2 * icc - 2.0 * cs * ics + s2 * iss)
+    dyy = scale * (s2 * icc + 2.0 * cs * ics + c2 * iss)
+    dxy = scale * (cs * (icc - iss) + (c2 - s2) * ics)
+    fx = -(dxx * vx + dxy * vy)
+    fy = -(dxy * vx + dyy * vy)
+    return fx, fy, dxx, dxy, dyy, eps
+
+
+@njit(cache=True)
+def rub_kernel(x, y, blade_angle, n_blades, k_c, friction, gap, depth, angle, half_width, spin_sign):
+    """Blade-casing rub force on the rotor, and its tangent stiffness.
+
+    Blade ``i`` points along ``t_i = blade_angle + 2 pi i / N``. Its
+    penetration is ``x cos t_i + y sin t_i - gap(t_i)``, where the casing's
+    local deformation ``depth`` (A) narrows the gap as
+    ``A (1 + cos(pi dt / beta)) / 2`` within ``|dt| <= beta`` of ``angle``,
+    ``dt`` wrapped to (-pi, pi]. A penetrating blade is pushed back along
+    ``-n`` with ``k_c * penetration`` and rubbed against its motion
+    (``spin_sign``: sense of rotation) with Coulomb friction.
+
+    Returns
+    -------
+    fx, fy : float
+        Force on the rotor (blade disk), N; the casing receives the opposite.
+    kxx, kxy, kyx, kyy : float
+        Tangent stiffness ``-d(fx, fy)/d(x, y)``, N/m (not symmetric with friction).
+    """
+    step = TWO_PI / n_blades
+    cs, sn = math.cos(step), math.sin(step)
+    c, s = math.cos(blade_angle), math.sin(blade_angle)
+    c0, s0 = math.cos(angle), math.sin(angle)
+    cos_beta = math.cos(half_width)
+    fs = friction * spin_sign
+    fx = 0.0
+    fy = 0.0
+    kxx = 0.0
+    kxy = 0.0
+    kyx = 0.0
+    kyy = 0.0
+    for _ in range(n_blades):
+        g = gap
+        if depth > 0.0:
+            dot = c * c0 + s * s0
+            if dot >= cos_beta:
+                dt = math.atan2(s * c0 - c * s0, dot)
+                g = gap - depth * (0.5 + 0.5 * math.cos(math.pi * dt / half_width))
+        p = x * c + y * s - g
+        if p > 0.0:
+            ux = c - fs * s
+            uy = s + fs * c
+            fn = k_c * p
+            fx -= fn * ux
+            fy -= fn * uy
+            kxx += k_c * ux * c
+            kxy += k_c * ux * s
+            kyx += k_c * uy * c
+            kyy += k_c * uy * s
+        c, s = c * cs - s * sn, s * cs + c * sn
+    return fx, fy, kxx, kxy, kyx, kyy
