@@ -1,0 +1,204 @@
+"""A case: an engine and its operating conditions, read from YAML and validated.
+
+A case file names the engine file (relative to the case file) and says how to
+run it; every key is optional except ``engine``::
+
+    engine: engine.yaml
+    name: no-rub Group1 1um
+    speed_ratio: 1.5            # omega1/omega2; default: the engine's spools
+    supports:
+      variant: nonlinear        # or linear (bearings as springs, no SFD; Sec 3, 4.2.1)
+      springs: {cage1: {kx: 5.0e7, ky: 5.0e7}}
+      sfds: [sfd2, sfd3, sfd4, sfd6]   # active dampers (default: all of the engine)
+    bearing_clearance: 1.0e-6   # overrides every bearing
+    sfd: {clearance: 1.0e-4, mu: 1.14e-2}   # overrides every active SFD
+    rub: {enabled: false, k_c: 1.0e9}       # rub on/off and overrides of every rub
+    unbalance: [{node: 5, value: 1.0e-5, phase_deg: 0}, {node: 14, value: 2.0e-5}]
+    integration: {steps_per_revolution: 256, transient_revolutions: 100, record_revolutions: 64}
+    record_nodes: [5, 14]
+"""
+from __future__ import annotations
+
+import copy
+import hashlib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..engine.model import EngineError, validate_against_schema
+from ..yamlio import load_yaml
+
+INTEGRATION_DEFAULTS = {
+    "steps_per_revolution": 256,
+    "rho_inf": 0.8,
+    "transient_revolutions": 100,
+    "record_revolutions": 64,
+    "newton_tol": 1.0e-10,
+    "newton_max": 30,
+    "sfd_eps_limit": 0.995,
+    "bound_factor": 1000.0,
+}
+
+_POSITIVE = {"type": "number", "exclusiveMinimum": 0}
+
+CASE_SCHEMA = {
+    "type": "object",
+    "additionalProperties": False,
+    "required": ["engine"],
+    "properties": {
+        "engine": {"type": "string"},
+        "name": {"type": "string"},
+        "description": {"type": "string"},
+        "speed_ratio": _POSITIVE,
+        "supports": {
+            "type": "object",
+            "additionalProperties": False,
+            "properties": {
+                "variant": {"enum": ["nonlinear", "linear"]},
+                "springs": {
+                    "type": "object",
+                    "additionalProperties": {
+                        "type": "object",
+                        "additionalProperties": False,
+                        "properties": {k: {"type": "number", "minimum": 0} for k in ("kx", "ky", "cx", "cy")},
+                    },
+                },
+                "sfds": {"type": "array", "items": {"type": "string"}},
+            },
+        },
+        "bearing_clearance": _POSITIVE,
+        "sfd": {
+            "type": "object",
+            "additionalProperties": False,
+            "properties": {k: _POSITIVE for k in ("mu", "radius", "length", "clearance")},
+        },
+        "rub": {
+            "type": "object",
+            "additionalProperties": False,
+            "properties": {
+                "enabled": {"type": "boolean"},
+                "k_c": _POSITIVE,
+                "friction": {"type": "number", "minimum": 0},
+                "gap": _POSITIVE,
+                "depth": {"type": "number", "minimum": 0},
+                "angle_deg": {"type": "number"},
+                "half_width_deg": {"type": "number", "exclusiveMinimum": 0, "maximum": 180},
+                "n_blades": {"type": "integer", "minimum": 1},
+            },
+        },
+        "unbalance": {
+            "type": "array",
+            "items": {
+                "type": "object",
+                "additionalProperties": False,
+                "required": ["node", "value"],
+                "properties": {
+                    "node": {"type": "integer", "minimum": 1},
+                    "value": {"type": "number", "minimum": 0},
+                    "phase_deg": {"type": "number"},
+                },
+            },
+        },
+        "integration": {
+            "type": "object",
+            "additionalProperties": False,
+            "properties": {
+                "steps_per_revolution": {"type": "integer", "minimum": 8, "maximum": 100000},
+                "rho_inf": {"type": "number", "minimum": 0, "maximum": 1},
+                "transient_revolutions": {"type": "number", "minimum": 0},
+                "record_revolutions": {"type": "integer", "minimum": 1},
+                "newton_tol": _POSITIVE,
+                "newton_max": {"type": "integer", "minimum": 1},
+                "sfd_eps_limit": {"type": "number", "exclusiveMinimum": 0, "exclusiveMaximum": 1},
+                "bound_factor": _POSITIVE,
+            },
+        },
+        "record_nodes": {"type": "array", "items": {"type": "integer", "minimum": 1}},
+    },
+}
+
+
+class CaseError(ValueError):
+    """A case description that cannot be run; the message names file and key."""
+
+
+@dataclass
+class Case:
+    """Operating conditions of one engine (all SI; speeds are given per run)."""
+
+    engine_path: str
+    name: str = "case"
+    speed_ratio: float | None = None
+    variant: str = "nonlinear"
+    springs: dict = field(default_factory=dict)
+    sfds: list | None = None
+    bearing_clearance: float | None = None
+    sfd: dict = field(default_factory=dict)
+    rub_enabled: bool = False
+    rub: dict = field(default_factory=dict)
+    unbalance: list = field(default_factory=list)
+    integration: dict = field(default_factory=lambda: dict(INTEGRATION_DEFAULTS))
+    record_nodes: list = field(default_factory=list)
+    source_text: str = ""
+    source_path: str = ""
+
+    @property
+    def sha256(self) -> str:
+        return hashlib.sha256(self.source_text.encode()).hexdigest()
+
+    def engine_overrides(self) -> dict:
+        """Overrides of the engine file that this case implies."""
+        out: dict = {}
+        if self.bearing_clearance is not None:
+            out["bearings"] = {"*": {"clearance": self.bearing_clearance}}
+        if self.sfd:
+            out["sfds"] = {"*": dict(self.sfd)}
+        if self.rub:
+            out["rubs"] = {"*": {k: v for k, v in self.rub.items() if k != "enabled"}}
+        return out
+
+
+def case_from_dict(doc: dict, filename: str = "<case>", base_dir: Path | None = None) -> Case:
+    """Validate a case mapping and build a :class:`Case`."""
+    if not isinstance(doc, dict):
+        raise CaseError(f"{filename}: <top level>: expected a mapping of case keys")
+    validate_against_schema(doc, CASE_SCHEMA, filename, CaseError)
+    base_dir = base_dir or Path(".")
+    engine_path = Path(doc["engine"])
+    if not engine_path.is_absolute():
+        engine_path = base_dir / engine_path
+    sup = doc.get("supports", {})
+    rub = dict(doc.get("rub", {}))
+    integ = dict(INTEGRATION_DEFAULTS)
+    integ.update(doc.get("integration", {}))
+    import yaml
+
+    return Case(
+        engine_path=str(engine_path),
+        name=doc.get("name", Path(filename).stem),
+        speed_ratio=doc.get("speed_ratio"),
+        variant=sup.get("variant", "nonlinear"),
+        springs=copy.deepcopy(sup.get("springs", {})),
+        sfds=sup.get("sfds"),
+        bearing_clearance=doc.get("bearing_clearance"),
+        sfd=dict(doc.get("sfd", {})),
+        rub_enabled=bool(rub.get("enabled", False)),
+        rub=rub,
+        unbalance=list(doc.get("unbalance", [])),
+        integration=integ,
+        record_nodes=list(doc.get("record_nodes", [])),
+        source_text=yaml.safe_dump(doc, sort_keys=True),
+        source_path=filename,
+    )
+
+
+def load_case(path) -> Case:
+    """Read and validate a case YAML file."""
+    path = Path(path)
+    try:
+        doc = load_yaml(path.read_bytes())
+    except OSError as exc:
+        raise CaseError(f"{path}: cannot read case file: {exc}") from exc
+    return case_from_dict(doc, str(path), path.parent)
+
+
+__all__ = ["Case", "CaseError", "EngineError", "case_from_dict", "load_case", "INTEGRATION_DEFAULTS"]

@@ -1,0 +1,121 @@
+"""Run one operating point: static start, transient, recorded steady state."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .generalized_alpha import BOUND_EXCEEDED, NEWTON_FAILED, NONFINITE, OK, SFD_CONTACT, generalized_alpha_run
+from .system import SimulationError, System, static_equilibrium
+
+
+@dataclass
+class State:
+    """Full state of the model at time ``t``: displacements (m), velocities (m/s), accelerations."""
+
+    t: float
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+
+    def copy(self) -> "State":
+        return State(self.t, self.q.copy(), self.v.copy(), self.a.copy())
+
+
+@dataclass
+class Record:
+    """Recorded steady-state samples, one row per time step."""
+
+    t: np.ndarray
+    dofs: list  # (node, direction) keys
+    q: np.ndarray  # (n_t, n_dofs), m
+    v: np.ndarray  # (n_t, n_dofs), m/s
+    newton_per_step: float
+    eps_peak: float
+
+
+def start_state(system: System) -> State:
+    """Static equilibrium under gravity with zero velocity, at t = 0."""
+    q = static_equilibrium(system)
+    v = np.zeros_like(q)
+    return State(0.0, q, v, system.acceleration(q, v, 0.0))
+
+
+def restart_state(system: System, state: State) -> State:
+    """Continue from another speed's final state: keep q and v, make a consistent with this system."""
+    return State(state.t, state.q.copy(), state.v.copy(), system.acceleration(state.q, state.v, state.t))
+
+
+_REASONS = {
+    NONFINITE: "the response became non-finite (NaN or overflow)",
+    SFD_CONTACT: "an SFD ring reached the damper clearance (eccentricity ratio {eps:.4f} >= limit)",
+    BOUND_EXCEEDED: "a link displacement exceeded its physical bound (bound_factor x clearance or gap)",
+    NEWTON_FAILED: "the Newton iteration on the link forces did not converge",
+}
+
+
+def advance(system: System, state: State, n_steps: int, rec_dofs=None) -> tuple:
+    """Integrate ``n_steps`` from ``state`` (in place), recording ``rec_dofs`` every step.
+
+    Raises
+    ------
+    SimulationError
+        On divergence, naming the case and the speed.
+    """
+    sa = system.step_arrays
+    integ = system.case.integration
+    rec_idx = np.zeros(0, dtype=np.int64) if rec_dofs is None else system.assembly.dofs.indices(rec_dofs)
+    n_rec = n_steps if rec_dofs is not None else 0
+    rec_q = np.zeros((n_rec, len(rec_idx)))
+    rec_v = np.zeros((n_rec, len(rec_idx)))
+    status, done, newton, eps_peak = generalized_alpha_run(
+        state.q, state.v, state.a, state.t, system.dt, int(n_steps), sa["rho_inf"],
+        sa["m_ptr"], sa["m_idx"], sa["m_val"], sa["c_ptr"], sa["c_idx"], sa["c_val"],
+        sa["k_ptr"], sa["k_idx"], sa["k_val"], sa["a_inv"],
+        system.assembly.f_gravity, system.exc_dofs, system.exc_amp, system.exc_omega, system.exc_phase,
+        system.links.dof_a, system.links.dof_b, sa["P"], sa["S"],
+        system.links.kinds, system.links.params, system.omegas,
+        rec_idx, 1 if rec_dofs is not None else 0, rec_q, rec_v,
+        float(integ["newton_tol"]), int(integ["newton_max"]), system.links.bound,
+    )
+    if status == OK and eps_peak >= float(integ["sfd_eps_limit"]):
+        status = SFD_CONTACT
+    if status != OK:
+        t_fail = state.t + done * system.dt
+        reason = _REASONS[status].format(eps=eps_peak)
+        raise SimulationError(f"{system.describe()}: diverged at t = {t_fail:.6g} s: {reason}")
+    state.t += n_steps * system.dt
+    return rec_q, rec_v, newton / max(n_steps, 1), eps_peak
+
+
+def run_operating_point(system: System, state: State | None = None, transient_revolutions=None,
+                        record_revolutions=None, record_nodes=None) -> tuple:
+    """Transient then recorded steady state at the system's speed.
+
+    Parameters
+    ----------
+    state : State, optional
+        Start state (default: static equilibrium under gravity).
+    transient_revolutions, record_revolutions : float, optional
+        Revolutions of the reference spool (defaults: the case's integration settings).
+    record_nodes : list of int, optional
+        Nodes whose ``x`` and ``y`` are recorded (default: the case's record_nodes).
+
+    Returns
+    -------
+    (Record, State)
+        The recorded samples and the final state (for continuation).
+    """
+    integ = system.case.integration
+    n_rev = system.steps_per_revolution
+    tr = integ["transient_revolutions"] if transient_revolutions is None else transient_revolutions
+    rr = integ["record_revolutions"] if record_revolutions is None else record_revolutions
+    nodes = system.case.record_nodes if record_nodes is None else record_nodes
+    state = start_state(system) if state is None else state
+    advance(system, state, int(round(tr * n_rev)))
+    dofs = [(nd, d) for nd in nodes for d in ("x", "y")]
+    t_start = state.t
+    n_rec = int(round(rr * n_rev))
+    rec_q, rec_v, newton, eps_peak = advance(system, state, n_rec, dofs)
+    t = t_start + system.dt * np.arange(1, n_rec + 1)
+    return Record(t=t, dofs=dofs, q=rec_q, v=rec_v, newton_per_step=newton, eps_peak=eps_peak), state

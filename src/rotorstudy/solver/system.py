@@ -1,0 +1,268 @@
+"""From a case and a speed to the arrays the integrator runs on.
+
+:func:`build_system` assembles the engine with the case's supports, collects
+the active nonlinear links into a link table, and precomputes the matrices of
+the Newmark step for the speed's time step. :func:`static_equilibrium` finds
+the nonlinear equilibrium under gravity that runs start from.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..engine.assembly import Assembly, assemble
+from ..engine.modal import RPM, spool_speeds
+from ..engine.model import Engine, load_engine
+from ..forces.links import BEARING, N_PARAMS, RUB, SFD, link_forces
+from .case import Case, CaseError
+from .generalized_alpha import effective_matrix
+
+
+class SimulationError(RuntimeError):
+    """A run that cannot go on (divergence, SFD contact, Newton failure)."""
+
+
+@dataclass
+class LinkTable:
+    names: list
+    kinds: np.ndarray
+    params: np.ndarray
+    dof_a: np.ndarray  # (2L,)
+    dof_b: np.ndarray  # (2L,)
+    bound: np.ndarray  # (2L,)
+
+    @property
+    def n(self) -> int:
+        return len(self.names)
+
+
+@dataclass
+class System:
+    """Everything one operating point's integration needs (SI units)."""
+
+    case: Case
+    engine: Engine
+    assembly: Assembly
+    rpm: float
+    speeds: dict  # spool -> rad/s
+    omegas: np.ndarray  # spool order of engine.spools
+    Ct: np.ndarray
+    links: LinkTable
+    B: np.ndarray
+    exc_dofs: np.ndarray  # (n_exc, 2) x and y DOF of each unbalance
+    exc_amp: np.ndarray  # (n_exc,) U * omega^2, N
+    exc_omega: np.ndarray
+    exc_phase: np.ndarray
+    dt: float = 0.0
+    steps_per_revolution: int = 0
+    step_arrays: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def n(self) -> int:
+        return self.assembly.dofs.n
+
+    def external_force(self, t: float) -> np.ndarray:
+        f = self.assembly.f_gravity.copy()
+        for (ix, iy), amp, om, ph in zip(self.exc_dofs, self.exc_amp, self.exc_omega, self.exc_phase):
+            f[ix] += amp * np.cos(om * t + ph)
+            f[iy] += amp * np.sin(om * t + ph)
+        return f
+
+    def link_state(self, q: np.ndarray, v: np.ndarray, t: float):
+        """Link forces ``g`` and derivatives at a full state (NumPy side)."""
+        r = self.B.T @ q
+        rd = self.B.T @ v
+        nl = self.links.n
+        g = np.zeros(2 * nl)
+        kmat = np.zeros((nl, 2, 2))
+        dmat = np.zeros((nl, 2, 2))
+        eps = link_forces(r, rd, t, self.links.kinds, self.links.params, self.omegas, g, kmat, dmat)
+        return g, kmat, dmat, eps
+
+    def acceleration(self, q: np.ndarray, v: np.ndarray, t: float) -> np.ndarray:
+        g, *_ = self.link_state(q, v, t)
+        a = self.assembly
+        return np.linalg.solve(a.M, self.external_force(t) + self.B @ g - self.Ct @ v - a.K @ q)
+
+    def describe(self) -> str:
+        ratio = "" if self.case.speed_ratio is None else f", speed ratio {self.case.speed_ratio:g}"
+        return f"case {self.case.name!r} at {self.rpm:.1f} rpm{ratio}"
+
+
+def _link_table(engine: Engine, assembly: Assembly, case: Case) -> LinkTable:
+    dofs = assembly.dofs
+    spool_index = {s: i for i, s in enumerate(engine.spools)}
+    names, kinds, params, da, db, bound = [], [], [], [], [], []
+    bf = float(case.integration["bound_factor"])
+
+    def add(name, kind, par, node_a, node_b, lim):
+        names.append(name)
+        kinds.append(kind)
+        row = np.zeros(N_PARAMS)
+        row[: len(par)] = par
+        params.append(row)
+        for d in ("x", "y"):
+            da.append(dofs.index(node_a, d))
+            db.append(dofs.index(node_b, d) if node_b is not None else -1)
+            bound.append(lim)
+
+    if case.variant == "nonlinear":
+        for b in engine.bearings:
+            add(b.name, BEARING,
+                [b.n_rolling, b.c_b, b.clearance, b.exponent, b.cage_ratio, spool_index[b.spool]],
+                b.rotor, b.ring, bf * max(b.clearance, 1e-6))
+        known = [f.name for f in engine.sfds]
+        active = known if case.sfds is None else case.sfds
+        for name in active:
+            if name not in known:
+                raise CaseError(
+                    f"{case.source_path}: supports.sfds: unknown SFD {name!r}; allowed: {', '.join(known)}"
+                )
+        for f in engine.sfds:
+            if f.name in active:
+                add(f.name, SFD, [f.mu, f.radius, f.length, f.clearance], f.ring, f.housing, f.clearance)
+    elif case.sfds:
+        raise CaseError(f"{case.source_path}: supports.sfds: the linear support variant has no SFDs; remove the key")
+    if case.rub_enabled:
+        for r in engine.rubs:
+            add(r.name, RUB,
+                [r.n_blades, r.k_c, r.friction, r.gap, r.depth, r.angle, r.half_width, spool_index[r.spool]],
+                r.disk, r.casing, bf * (r.gap + r.depth + 1e-6))
+    return LinkTable(
+        names=names,
+        kinds=np.array(kinds, dtype=np.int64),
+        params=np.array(params, dtype=float).reshape(-1, N_PARAMS),
+        dof_a=np.array(da, dtype=np.int64),
+        dof_b=np.array(db, dtype=np.int64),
+        bound=np.array(bound, dtype=float),
+    )
+
+
+def build_system(case: Case, rpm: float, engine: Engine | None = None) -> System:
+    """Assemble the case's engine and set up the integration at ``rpm`` (reference spool).
+
+    Parameters
+    ----------
+    case : Case
+    rpm : float
+        Reference spool speed, rpm (> 0).
+    engine : Engine, optional
+        Already loaded engine with the case's overrides (saves re-reading).
+    """
+    if not rpm > 0:
+        raise CaseError(f"{case.source_path}: speed: {rpm!r} rpm; allowed: > 0")
+    if engine is None:
+        engine = load_engine(case.engine_path, overrides=case.engine_overrides())
+    try:
+        assembly = assemble(engine, bearings_linear=case.variant == "linear", spring_overrides=case.springs)
+    except KeyError as exc:
+        raise CaseError(f"{case.source_path}: supports.springs: {exc.args[0]}") from exc
+    speeds = spool_speeds(engine, rpm, case.speed_ratio)
+    omegas = np.array([speeds[s] for s in engine.spools])
+    Ct = assembly.C + assembly.gyroscopic(speeds)
+    links = _link_table(engine, assembly, case)
+    n = assembly.dofs.n
+    B = np.zeros((n, 2 * links.n))
+    for j, (ia, ib) in enumerate(zip(links.dof_a, links.dof_b)):
+        B[ia, j] += 1.0
+        if ib >= 0:
+            B[ib, j] -= 1.0
+    exc_dofs, exc_amp, exc_omega, exc_phase = [], [], [], []
+    for i, u in enumerate(case.unbalance):
+        node = u["node"]
+        spool = engine.spool_of_node(node)
+        if spool is None:
+            raise CaseError(
+                f"{case.source_path}: unbalance[{i}].node: node {node} is not on a spinning component; "
+                f"allowed: nodes of {', '.join(c.name for c in engine.components if c.spool)}"
+            )
+        om = speeds[spool]
+        exc_dofs.append(assembly.translation_pair(node))
+        exc_amp.append(u["value"] * om * om)
+        exc_omega.append(om)
+        exc_phase.append(np.deg2rad(u.get("phase_deg", 0.0)))
+    system = System(
+        case=case, engine=engine, assembly=assembly, rpm=float(rpm), speeds=speeds, omegas=omegas,
+        Ct=Ct, links=links, B=B,
+        exc_dofs=np.array(exc_dofs, dtype=np.int64).reshape(-1, 2),
+        exc_amp=np.array(exc_amp, dtype=float), exc_omega=np.array(exc_omega, dtype=float),
+        exc_phase=np.array(exc_phase, dtype=float),
+    )
+    centre_rubs_on_static_position(system)
+    set_time_step(system, int(case.integration["steps_per_revolution"]))
+    return system
+
+
+def set_time_step(system: System, steps_per_revolution: int) -> None:
+    """Precompute the step matrices for ``dt = T_ref / steps_per_revolution``."""
+    period = 60.0 / system.rpm
+    dt = period / steps_per_revolution
+    a = system.assembly
+    rho_inf = float(system.case.integration["rho_inf"])
+    a_inv = np.linalg.inv(effective_matrix(a.K, system.Ct, a.M, dt, rho_inf))
+    P = a_inv @ system.B
+    csr = {name: sp.csr_matrix(mat) for name, mat in (("m", a.M), ("c", system.Ct), ("k", a.K))}
+    arrays = dict(a_inv=np.ascontiguousarray(a_inv), P=np.ascontiguousarray(P),
+                  S=np.ascontiguousarray(system.B.T @ P), rho_inf=rho_inf)
+    for name, mat in csr.items():
+        arrays[f"{name}_ptr"] = mat.indptr.astype(np.int64)
+        arrays[f"{name}_idx"] = mat.indices.astype(np.int64)
+        arrays[f"{name}_val"] = mat.data
+    system.dt = dt
+    system.steps_per_revolution = steps_per_revolution
+    system.step_arrays = arrays
+
+
+def centre_rubs_on_static_position(system: System) -> None:
+    """Measure every rub gap from the static disk-casing position under gravity.
+
+    Blade tip clearances are set on the assembled engine, so the gap ``delta``
+    of eq (14) is taken from the gravity-loaded equilibrium (found without the
+    rub), not from the undeformed geometry (assumed; the paper does not say).
+    """
+    rubs = np.nonzero(system.links.kinds == RUB)[0]
+    if len(rubs) == 0:
+        return
+    saved = system.links.params[rubs, 1].copy()
+    system.links.params[rubs, 1] = 1e-30  # k_c ~ 0: rub inactive for the reference position
+    system.links.params[rubs, 8:10] = 0.0
+    try:
+        q = static_equilibrium(system)
+    finally:
+        system.links.params[rubs, 1] = saved
+    r = system.B.T @ q
+    for l in rubs:
+        system.links.params[l, 8:10] = r[2 * l:2 * l + 2]
+
+
+def static_equilibrium(system: System, tol: float = 1e-13, max_iter: int = 300) -> np.ndarray:
+    """Nonlinear static equilibrium under gravity: ``K q = f_g + B g(B^T q, 0, 0)``.
+
+    A Newton iteration whose Jacobian adds a floor stiffness on the bearing
+    coordinates, so that a rotor that starts inside its bearing clearance
+    (zero contact stiffness) still moves towards contact.
+    """
+    a = system.assembly
+    K, B, f = a.K, system.B, a.f_gravity
+    n = system.n
+    q = np.zeros(n)
+    if system.links.n == 0:
+        return np.linalg.solve(K, f)
+    floor = np.array([1e8 if k == BEARING else (1e6 if k == RUB else 0.0) for k in system.links.kinds])
+    zero_v = np.zeros(n)
+    for it in range(max_iter):
+        g, kmat, _, _ = system.link_state(q, zero_v, 0.0)
+        res = f + B @ g - K @ q
+        Kd = np.zeros((2 * system.links.n,) * 2)
+        for l in range(system.links.n):
+            Kd[2 * l:2 * l + 2, 2 * l:2 * l + 2] = kmat[l] + floor[l] * np.eye(2)
+        J = K + B @ Kd @ B.T
+        dq = np.linalg.solve(J, res)
+        q = q + dq
+        if np.max(np.abs(dq)) < tol:
+            return q
+    raise SimulationError(
+        f"{system.describe()}: static equilibrium under gravity did not converge in {max_iter} iterations"
+    )
