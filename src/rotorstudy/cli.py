@@ -1,0 +1,153 @@
+"""Command line: ``rotorstudy modal|campbell|calibrate|table3|run|plot``."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+
+def _cmd_modal(args) -> int:
+    from .engine import assemble, load_engine, modal_analysis, spool_speeds
+
+    engine = load_engine(args.engine)
+    asm = assemble(engine, bearings_linear=True)
+    modes = modal_analysis(asm, spool_speeds(engine, args.speed, args.ratio), damped=not args.undamped)
+    if args.json:
+        print(json.dumps([round(float(f), 6) for f in modes.distinct()[: args.n]]))
+        return 0
+    print(f"# {engine.name}: linear model at rotor1 {args.speed:g} rpm")
+    print(f"{'mode':>4} {'f_n (Hz)':>12} {'f_d (Hz)':>12} {'zeta':>9}  whirl")
+    for i, (f, fd, z, w) in enumerate(zip(modes.frequency_hz, modes.damped_hz, modes.damping_ratio, modes.whirl)):
+        if i >= 2 * args.n:
+            break
+        print(f"{i + 1:>4} {f:12.3f} {fd:12.3f} {z:9.5f}  {w}")
+    return 0
+
+
+def _cmd_campbell(args) -> int:
+    from .linear import plot_campbell
+
+    crit = plot_campbell(args.engine, args.output, rpm_max=args.max_rpm, n=args.points, speed_ratio=args.ratio)
+    print(f"wrote {args.output}")
+    print(f"{'spool':>8} {'mode':>4} {'rotor1 rpm':>11} {'spool rpm':>10} {'Hz':>8}  whirl")
+    for c in crit:
+        print(f"{c['spool']:>8} {c['mode']:>4} {c['rpm']:11.0f} {c['spool_rpm']:10.0f} {c['frequency_hz']:8.2f}  {c['whirl']}")
+    return 0
+
+
+def _cmd_calibrate(args) -> int:
+    from .engine.calibrate import calibrate, write_factors
+
+    res = calibrate(args.engine)
+    for k, v in res.factors.items():
+        print(f"{k:>20} = {v:.6g}")
+    for f, t, e in zip(res.frequencies_hz, res.targets_hz, res.errors_percent):
+        print(f"  {f:10.3f} Hz  target {t:10.3f} Hz  error {e:+.4f} %")
+    if args.write:
+        write_factors(args.engine, res.factors)
+        print(f"wrote the factors into {args.engine}")
+    return 0 if np.all(np.abs(res.errors_percent) < 1.0) else 1
+
+
+def _cmd_table3(args) -> int:
+    from .linear import plot_mode_shapes, write_table3
+
+    rows = write_table3(args.engine, args.output)
+    for r in rows:
+        print(r)
+    if args.figure:
+        plot_mode_shapes(args.engine, args.figure)
+    return 0
+
+
+def _cmd_run(args) -> int:
+    from .io import operating_point_dataset, write_netcdf
+    from .solver import build_system, load_case, run_operating_point
+
+    case = load_case(args.case)
+    system = build_system(case, args.speed)
+    record, _ = run_operating_point(system)
+    write_netcdf(operating_point_dataset(system, record), args.output)
+    print(f"wrote {args.output}")
+    return 0
+
+
+def _cmd_plot(args) -> int:
+    import xarray as xr
+
+    from .plots import operating_point_figure, save
+
+    ds = xr.load_dataset(args.result)
+    out_dir = Path(args.output or Path(args.result).with_suffix(""))
+    nodes = args.nodes or [int(n) for n in ds["node"].values]
+    for node in nodes:
+        path = out_dir / f"node{node}.png"
+        save(operating_point_figure(ds, node), path)
+        print(f"wrote {path}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="rotorstudy", description=__doc__)
+    sub = p.add_subparsers(dest="command", required=True)
+
+    m = sub.add_parser("modal", help="natural frequencies of the linear model at a speed")
+    m.add_argument("engine")
+    m.add_argument("--speed", type=float, default=0.0, help="rotor1 (reference spool) speed, rpm")
+    m.add_argument("--ratio", type=float, default=None, help="speed ratio omega1/omega2 (default: engine file)")
+    m.add_argument("--json", action="store_true", help="print a JSON list of natural frequencies (Hz), lowest first")
+    m.add_argument("--undamped", action="store_true", help="leave out the damping matrix")
+    m.add_argument("-n", type=int, default=10, help="how many frequencies")
+    m.set_defaults(func=_cmd_modal)
+
+    c = sub.add_parser("campbell", help="Campbell diagram and critical speeds")
+    c.add_argument("engine")
+    c.add_argument("-o", "--output", default="results/figures/campbell.png")
+    c.add_argument("--max-rpm", type=float, default=42300.0)
+    c.add_argument("--points", type=int, default=61)
+    c.add_argument("--ratio", type=float, default=None)
+    c.set_defaults(func=_cmd_campbell)
+
+    k = sub.add_parser("calibrate", help="fit the engine file's calibration factors to its target frequencies")
+    k.add_argument("engine")
+    k.add_argument("--write", action="store_true", help="write the fitted factors into the engine file")
+    k.set_defaults(func=_cmd_calibrate)
+
+    t = sub.add_parser("table3", help="the paper's Table 3 from the linear model")
+    t.add_argument("engine")
+    t.add_argument("-o", "--output", default="results/tables/table3.csv")
+    t.add_argument("--figure", default=None, help="also draw the first three mode shapes (Fig. 7) here")
+    t.set_defaults(func=_cmd_table3)
+
+    r = sub.add_parser("run", help="integrate one operating point of a case")
+    r.add_argument("case")
+    r.add_argument("--speed", type=float, required=True, help="rotor1 (reference spool) speed, rpm")
+    r.add_argument("-o", "--output", required=True, help="netCDF result file")
+    r.set_defaults(func=_cmd_run)
+
+    pl = sub.add_parser("plot", help="time trace, orbit, Poincare section and spectrum of a run")
+    pl.add_argument("result")
+    pl.add_argument("-o", "--output", default=None, help="folder for the PNGs (default: beside the result)")
+    pl.add_argument("--nodes", type=int, nargs="*")
+    pl.set_defaults(func=_cmd_plot)
+    return p
+
+
+def main(argv=None) -> int:
+    from .engine.model import EngineError
+    from .forces import ForceInputError
+    from .solver import CaseError, SimulationError
+
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (EngineError, CaseError, SimulationError, ForceInputError) as exc:
+        print(f"rotorstudy: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

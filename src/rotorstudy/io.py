@@ -1,0 +1,90 @@
+"""Results as xarray datasets with units and provenance, written atomically to netCDF."""
+from __future__ import annotations
+
+import datetime as _dt
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from . import __version__
+from .analysis.signals import amplitude_spectrum, peak_to_peak, poincare_section
+
+
+def provenance(system, extra: dict | None = None) -> dict:
+    """Attributes that say where a result comes from."""
+    case = system.case
+    attrs = {
+        "rotorstudy_version": __version__,
+        "case_name": case.name,
+        "case_file": case.source_path,
+        "case_sha256": case.sha256,
+        "case_yaml": case.source_text,
+        "engine_file": system.engine.path,
+        "engine_sha256": system.engine.sha256,
+        "integrator": "generalized-alpha (Chung-Hulbert), Newton on link coordinates",
+        "integration": json.dumps(case.integration, sort_keys=True),
+        "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "conventions": "SI units; x, y lateral, y up (gravity along -y); spin about +z",
+    }
+    if extra:
+        attrs.update(extra)
+    return attrs
+
+
+def operating_point_dataset(system, record) -> xr.Dataset:
+    """Time histories, orbits, Poincare sections and spectra of one operating point."""
+    nodes = sorted({k[0] for k in record.dofs})
+    t = record.t
+    shape = (len(t), len(nodes), 2)
+    q = np.zeros(shape)
+    v = np.zeros(shape)
+    for j, (node, d) in enumerate(record.dofs):
+        q[:, nodes.index(node), "xy".index(d)] = record.q[:, j]
+        v[:, nodes.index(node), "xy".index(d)] = record.v[:, j]
+    ds = xr.Dataset(
+        coords={
+            "time": ("time", t, {"units": "s", "long_name": "time"}),
+            "node": ("node", np.array(nodes), {"long_name": "node id of the engine file"}),
+            "direction": ("direction", np.array(["x", "y"]), {"long_name": "lateral direction"}),
+        }
+    )
+    ds["displacement"] = (("time", "node", "direction"), q, {"units": "m", "long_name": "displacement"})
+    ds["velocity"] = (("time", "node", "direction"), v, {"units": "m/s", "long_name": "velocity"})
+    ds["peak_to_peak"] = (("node", "direction"), peak_to_peak(q),
+                          {"units": "m", "long_name": "steady-state peak-to-peak displacement"})
+    f, amp = amplitude_spectrum(t, q.reshape(len(t), -1))
+    ds = ds.assign_coords(frequency=("frequency", f, {"units": "Hz", "long_name": "frequency"}))
+    ds["spectrum"] = (("frequency", "node", "direction"), amp.reshape(len(f), len(nodes), 2),
+                      {"units": "m", "long_name": "amplitude spectrum (Hann window, coherent gain removed)"})
+    for spool, om in system.speeds.items():
+        ts, xs, _ = poincare_section(t, q.reshape(len(t), -1), v.reshape(len(t), -1), om)
+        dim = f"rev_{spool}"
+        ds = ds.assign_coords({f"poincare_time_{spool}": (dim, ts, {"units": "s"})})
+        ds[f"poincare_{spool}"] = ((dim, "node", "direction"), xs.reshape(len(ts), len(nodes), 2),
+                                   {"units": "m", "long_name": f"Poincare section once per revolution of {spool}"})
+    ds.attrs.update(provenance(system, {
+        "reference_rpm": system.rpm,
+        "spool_rpm": json.dumps({s: om * 60 / (2 * np.pi) for s, om in system.speeds.items()}),
+        "time_step_s": system.dt,
+        "steps_per_revolution": system.steps_per_revolution,
+        "newton_iterations_per_step": record.newton_per_step,
+        "sfd_eccentricity_peak": record.eps_peak,
+        "links": ", ".join(system.links.names),
+    }))
+    return ds
+
+
+def write_netcdf(ds: xr.Dataset, path) -> None:
+    """Write a dataset so that ``path`` either holds the whole result or does not exist."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        ds.to_netcdf(tmp)
+        tmp.replace(path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
