@@ -1,0 +1,144 @@
+"""The paper's engine as data: topology, Table 3, input errors, another engine."""
+import copy
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from rotorstudy.engine import EngineError, assemble, load_engine, modal_analysis
+from rotorstudy.engine.model import build_engine
+from rotorstudy.linear import PAPER_TABLE3, table3_rows
+from rotorstudy.yamlio import load_yaml
+
+DATA = Path(__file__).parent / "data"
+
+
+def test_paper_topology(paper_engine):
+    e = paper_engine
+    assert sum(len(c.elements) for c in e.components) == 30
+    assert len(e.beam_nodes) + len(e.point_masses) == 41
+    a = assemble(e)
+    assert a.dofs.n == 152
+    assert [c.nodes for c in e.components][:2] == [list(range(1, 9)), list(range(9, 17))]
+    assert {b.name: b.spool for b in e.bearings} == {
+        "bearing1": "rotor2", "bearing2": "rotor2", "bearing3": "rotor1",
+        "bearing4": "rotor1", "bearing5": "rotor2", "bearing6": "rotor2"}
+    assert [f.name for f in e.sfds] == ["sfd2", "sfd3", "sfd4", "sfd6"]
+    # Table 4: B_n = N_b R_i / (R_o + R_i)
+    assert [round(b.vc_order, 3) for b in e.bearings] == [6.75, 6.75, 7.2, 7.2, 6.75, 6.75]
+
+
+def test_assembled_matrices(paper_engine):
+    a = assemble(paper_engine, bearings_linear=True)
+    for m in (a.M, a.K, a.C):
+        assert np.allclose(m, m.T, atol=1e-12 * np.abs(m).max())
+    assert np.linalg.eigvalsh(a.M).min() > 0
+    assert np.linalg.eigvalsh(a.K).min() > -1e-6 * np.abs(a.K).max()
+    for G in a.G.values():
+        assert np.allclose(G, -G.T)
+    # gravity: the vertical loads add up to total mass times g, and there is no horizontal load
+    y = np.array([d == "y" for _, d in a.dofs.keys])
+    x = np.array([d == "x" for _, d in a.dofs.keys])
+    assert -a.f_gravity[y].sum() == pytest.approx(9.81 * _total_mass(a), rel=1e-12)
+    assert np.all(a.f_gravity[x] == 0)
+    assert 80 < _total_mass(a) < 120
+
+
+def _total_mass(a):
+    ones = np.array([1.0 if d == "y" else 0.0 for _, d in a.dofs.keys])
+    return ones @ a.M @ ones
+
+
+def test_table3_within_one_percent(engine_path):
+    rows = table3_rows(engine_path)
+    assert [r["mode"] for r in rows] == [1, 2, 3]
+    for r, (_, paper, _) in zip(rows, PAPER_TABLE3):
+        assert abs(r["rotorstudy_hz"] / paper - 1) < 0.01
+
+
+def test_modal_cli_json(engine_path):
+    out = subprocess.run([sys.executable, "-m", "rotorstudy.cli", "modal", str(engine_path), "--speed", "0", "--json"],
+                         capture_output=True, text=True, check=True).stdout
+    freqs = json.loads(out)
+    assert freqs == sorted(freqs)
+    for f, (_, paper, _) in zip(freqs, PAPER_TABLE3):
+        assert abs(f / paper - 1) < 0.01
+
+
+def test_speed_splits_modes_into_backward_and_forward(paper_engine):
+    from rotorstudy.engine import spool_speeds
+
+    a = assemble(paper_engine, bearings_linear=True)
+    m = modal_analysis(a, spool_speeds(paper_engine, 30000.0))
+    pair = m.frequency_hz[:2]
+    assert pair[1] > pair[0]
+    assert m.whirl[:2] == ["backward", "forward"]
+
+
+def test_another_engine_without_code_change():
+    e = load_engine(DATA / "single_rotor.yaml")
+    a = assemble(e, bearings_linear=True)
+    assert a.dofs.n == 5 * 4 + 2 * 2
+    f = modal_analysis(a, {}).distinct()
+    assert 10 < f[0] < 1000
+
+
+def _doc(engine_path):
+    return load_yaml(Path(engine_path).read_bytes())
+
+
+@pytest.mark.parametrize(
+    "mutate, key, allowed",
+    [
+        (lambda d: d["components"][0]["elements"][2].__setitem__("length", -0.01),
+         "components[0].elements[2].length", "allowed: > 0"),
+        (lambda d: d["components"][1]["elements"][0].__setitem__("id", 0.2),
+         "components[1].elements[0].id", "allowed: 0 <= id < od"),
+        (lambda d: d["springs"][0].__setitem__("nodes", [36, 99]), "springs[0].nodes", "unknown node 99"),
+        (lambda d: d["bearings"][2].__setitem__("rotor", 77), "bearings[2].rotor", "unknown node 77"),
+        (lambda d: d["components"][4]["nodes"].__setitem__(0, 3), "components[4].nodes[0]", "already defined"),
+        (lambda d: d["components"][0]["elements"][0].__setitem__("colour", "red"),
+         "components[0].elements[0]", "allowed keys"),
+    ],
+)
+def test_bad_engine_input_names_file_key_and_rule(engine_path, mutate, key, allowed):
+    doc = copy.deepcopy(_doc(engine_path))
+    mutate(doc)
+    with pytest.raises(EngineError) as exc:
+        build_engine(doc, "bad_engine.yaml")
+    msg = str(exc.value)
+    assert msg.startswith("bad_engine.yaml: ")
+    assert key in msg and allowed in msg
+
+
+def test_component_connected_to_nothing(engine_path):
+    doc = copy.deepcopy(_doc(engine_path))
+    doc["springs"] = [s for s in doc["springs"] if not s["name"].startswith("strut_rear")]
+    doc["bearings"] = [b for b in doc["bearings"] if b["name"] not in ("bearing4", "bearing5", "bearing6")]
+    doc["sfds"] = [f for f in doc["sfds"] if f["name"] not in ("sfd4", "sfd6")]
+    doc["springs"] = [s for s in doc["springs"] if s["name"] not in ("cage4", "cage5", "cage6")]
+    doc["point_masses"] = [p for p in doc["point_masses"] if p["name"] not in ("ring4", "ring5", "ring6")]
+    del doc["calibration"]
+    with pytest.raises(EngineError, match="component back_housing: connected to nothing"):
+        build_engine(doc, "lonely.yaml")
+
+
+def test_missing_source_is_an_error(engine_path):
+    doc = copy.deepcopy(_doc(engine_path))
+    del doc["disks"][0]["source"]
+    with pytest.raises(EngineError, match=r"disks\[0\]: .source. is a required property"):
+        build_engine(doc, "nosource.yaml")
+
+
+def test_calibration_is_reproducible(engine_path):
+    """Rerunning the documented calibration from the file lands on the file's factors."""
+    from rotorstudy.engine.calibrate import calibrate
+
+    res = calibrate(engine_path)
+    stored = {k: v["value"] for k, v in _doc(engine_path)["calibration"]["factors"].items()}
+    for k, v in res.factors.items():
+        assert v == pytest.approx(stored[k], rel=2e-3)
+    assert np.all(np.abs(res.errors_percent) < 0.05)

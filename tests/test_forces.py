@@ -1,0 +1,228 @@
+"""Nonlinear link forces against closed forms, quadrature and their NumPy twins."""
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from rotorstudy.forces import (ForceInputError, bearing_force, bearing_kernel, rub_force, rub_kernel,
+                               sfd_force, sfd_kernel)
+from rotorstudy.forces.reference import bearing_force_reference, rub_force_reference, sfd_force_reference
+
+SFD = dict(mu=3.8e-3, radius=0.04, length=0.015, clearance=2e-4)
+BALL = dict(omega=1000.0, n_rolling=18, c_b=1.5e10, clearance=1e-6, r_inner=0.025, r_outer=0.0375, exponent=1.5)
+ROLLER = dict(BALL, exponent=10 / 9)
+RUB = dict(omega=1130.0, n_blades=20, k_c=1e9, friction=0.3, gap=1e-6, depth=5e-6, angle=math.pi,
+           half_width=math.radians(5))
+
+um = st.floats(-20e-6, 20e-6)
+
+
+# ---------------------------------------------------------------- SFD
+@pytest.mark.parametrize("eps", [0.001, 0.03, 0.049, 0.051, 0.2, 0.5, 0.8, 0.9, 0.95])
+@pytest.mark.parametrize("angle", [0.0, 1.0, -2.5, math.pi])
+def test_sfd_centred_circular_orbit_closed_form(eps, angle):
+    C, Om = SFD["clearance"], 700.0
+    er = np.array([math.cos(angle), math.sin(angle)])
+    et = np.array([-er[1], er[0]])
+    x, y = eps * C * er
+    vx, vy = eps * C * Om * et
+    f = np.array(sfd_force(x, y, vx, vy, **SFD))
+    k = SFD["mu"] * SFD["radius"] * SFD["length"] ** 3 / C**2
+    fr = -k * 2 * eps**2 * Om / (1 - eps**2) ** 2
+    ft = -k * math.pi * eps * Om / (2 * (1 - eps**2) ** 1.5)
+    assert f @ er == pytest.approx(fr, rel=1e-9)
+    assert f @ et == pytest.approx(ft, rel=1e-9)
+
+
+@settings(max_examples=150, deadline=None)
+@given(eps=st.floats(0.0, 0.95), phi=st.floats(-math.pi, math.pi), vx=st.floats(-0.2, 0.2), vy=st.floats(-0.2, 0.2))
+def test_sfd_matches_quadrature_of_positive_pressure(eps, phi, vx, vy):
+    if math.hypot(vx, vy) < 1e-6:
+        return
+    C = SFD["clearance"]
+    x, y = eps * C * math.cos(phi), eps * C * math.sin(phi)
+    f = np.array(sfd_force(x, y, vx, vy, **SFD))
+    ref = np.array(sfd_force_reference(x, y, vx, vy, **SFD))
+    assert np.linalg.norm(f - ref) <= 1e-6 * np.linalg.norm(ref) + 1e-12
+
+
+@settings(max_examples=200, deadline=None)
+@given(eps=st.floats(0.0, 0.97), phi=st.floats(-4, 4), vx=st.floats(-1, 1), vy=st.floats(-1, 1))
+def test_sfd_never_does_positive_work(eps, phi, vx, vy):
+    C = SFD["clearance"]
+    x, y = eps * C * math.cos(phi), eps * C * math.sin(phi)
+    fx, fy, dxx, dxy, dyy, e = sfd_kernel(x, y, vx, vy, *SFD.values())
+    assert fx * vx + fy * vy <= 1e-15
+    # the film damping matrix is symmetric positive semi-definite
+    assert dxx >= 0 and dyy >= 0 and dxx * dyy - dxy * dxy >= -1e-9 * (dxx * dyy + 1e-30)
+
+
+def test_sfd_damping_matrix_is_velocity_jacobian():
+    C = SFD["clearance"]
+    x, y, vx, vy = 0.3 * C, -0.2 * C, 0.02, 0.05
+    _, _, dxx, dxy, dyy, _ = sfd_kernel(x, y, vx, vy, *SFD.values())
+    h = 1e-7
+    jac = np.zeros((2, 2))
+    for j, (dvx, dvy) in enumerate([(h, 0), (0, h)]):
+        fp = np.array(sfd_force(x, y, vx + dvx, vy + dvy, **SFD))
+        fm = np.array(sfd_force(x, y, vx - dvx, vy - dvy, **SFD))
+        jac[:, j] = (fp - fm) / (2 * h)
+    assert np.allclose(-jac, [[dxx, dxy], [dxy, dyy]], rtol=1e-6)
+
+
+def test_sfd_at_full_eccentricity_reports_nan_and_public_function_refuses():
+    C = SFD["clearance"]
+    out = sfd_kernel(C, 0.0, 0.0, 0.1, *SFD.values())
+    assert all(math.isnan(v) for v in out[:5]) and out[5] == pytest.approx(1.0)
+    with pytest.raises(ForceInputError, match="eccentricity"):
+        sfd_force(0.0, 1.0 * C, 0.1, 0.0, **SFD)
+
+
+# ---------------------------------------------------------------- bearing
+def test_bearing_zero_inside_clearance():
+    for ang in np.linspace(0, 2 * np.pi, 13):
+        r = 0.999 * BALL["clearance"]
+        assert bearing_force(r * math.cos(ang), r * math.sin(ang), 0.37, **BALL) == (0.0, 0.0)
+
+
+@settings(max_examples=200, deadline=None)
+@given(x=um, y=um, t=st.floats(0, 0.1), roller=st.booleans())
+def test_bearing_kernel_matches_reference_and_pushes_back(x, y, t, roller):
+    p = ROLLER if roller else BALL
+    f = np.array(bearing_force(x, y, t, **p))
+    ref = np.array(bearing_force_reference(x, y, t, **p))
+    assert np.allclose(f, ref, rtol=1e-10, atol=1e-9)
+    assert f @ np.array([x, y]) <= 1e-12  # the force on the rotor points back towards the centre
+
+
+@settings(max_examples=50, deadline=None)
+@given(x=um, y=um, t=st.floats(0, 0.1))
+def test_bearing_periodic_in_ball_pass_period(x, y, t):
+    omega_cage = BALL["omega"] * BALL["r_inner"] / (BALL["r_inner"] + BALL["r_outer"])
+    period = 2 * math.pi / (BALL["n_rolling"] * omega_cage)
+    a = np.array(bearing_force(x, y, t, **BALL))
+    b = np.array(bearing_force(x, y, t + 3 * period, **BALL))
+    assert np.allclose(a, b, rtol=1e-9, atol=1e-7)
+
+
+@pytest.mark.parametrize("p", [BALL, ROLLER])
+def test_bearing_continuous_across_contact_onset(p):
+    """Lipschitz across the onset: no jump larger than the largest tangent stiffness allows."""
+    c = p["clearance"]
+    xs = np.linspace(0.9 * c, 1.1 * c, 4001)
+    f = np.array([bearing_force(x, 0.0, 0.0, **p)[0] for x in xs])
+    # tangent stiffness grows with the deflection: its value at the far end bounds the slope
+    k_max = bearing_kernel(xs[-1], 0.0, 0.0, p["n_rolling"], p["c_b"], c, p["exponent"])[2]
+    assert f[0] == 0.0 and f[-1] < 0.0
+    assert np.max(np.abs(np.diff(f))) <= 1.01 * k_max * (xs[1] - xs[0])
+
+
+def test_bearing_stiffness_matches_finite_difference():
+    x, y, ang = 3e-6, -2e-6, 0.3
+    _, _, kxx, kxy, kyy = bearing_kernel(x, y, ang, 18, 1.5e10, 1e-6, 10 / 9)
+    h = 1e-11
+    num = np.zeros((2, 2))
+    for j, (dx, dy) in enumerate([(h, 0), (0, h)]):
+        fp = np.array(bearing_kernel(x + dx, y + dy, ang, 18, 1.5e10, 1e-6, 10 / 9)[:2])
+        fm = np.array(bearing_kernel(x - dx, y - dy, ang, 18, 1.5e10, 1e-6, 10 / 9)[:2])
+        num[:, j] = -(fp - fm) / (2 * h)
+    assert np.allclose(num, [[kxx, kxy], [kxy, kyy]], rtol=1e-5)
+
+
+# ---------------------------------------------------------------- rub
+def test_rub_zero_while_gap_open():
+    # blades at 9 + 18 k degrees: none within +-5 deg of the deformed zone at 180 deg
+    t = math.radians(9.0 - 18.0) / RUB["omega"]
+    assert rub_force(0.9e-6, 0.0, t, **RUB) == (0.0, 0.0)
+    assert rub_force(0.0, 0.9e-6, 0.0, **dict(RUB, depth=0.0)) == (0.0, 0.0)
+    # a blade at 180 deg in the deformed zone touches although the rotor is centred
+    assert rub_force(0.0, 0.0, math.radians(180.0 - 18.0) / RUB["omega"], **RUB)[0] > 0
+
+
+@settings(max_examples=200, deadline=None)
+@given(x=um, y=um, t=st.floats(0, 0.05), angle=st.floats(-7, 7), omega=st.sampled_from([1130.0, -800.0]))
+def test_rub_kernel_matches_reference(x, y, t, angle, omega):
+    p = dict(RUB, angle=angle, omega=omega)
+    f = np.array(rub_force(x, y, t, **p))
+    ref = np.array(rub_force_reference(x, y, t, **p))
+    assert np.allclose(f, ref, rtol=1e-9, atol=1e-6)
+
+
+@settings(max_examples=100, deadline=None)
+@given(r=st.floats(1.5e-6, 20e-6), ang=st.floats(-math.pi, math.pi), t=st.floats(0, 0.05))
+def test_rub_normal_force_opposes_penetration(r, ang, t):
+    x, y = r * math.cos(ang), r * math.sin(ang)
+    fn_only = np.array(rub_force(x, y, t, **dict(RUB, friction=0.0, depth=0.0)))
+    assert fn_only @ np.array([x, y]) < 0  # pushed back out of the casing
+
+
+@settings(max_examples=100, deadline=None)
+@given(ang=st.floats(-math.pi, math.pi), omega=st.sampled_from([900.0, -900.0]), pen=st.floats(1e-8, 5e-6))
+def test_rub_friction_opposes_blade_slip(ang, omega, pen):
+    """One blade at angle theta touching: friction lies along -sign(omega) (-sin, cos)."""
+    p = dict(RUB, n_blades=1, omega=omega, depth=0.0)
+    t = (ang - 2 * math.pi) / omega  # blade 1 sits at 2 pi / 1 + omega t = ang
+    r = p["gap"] + pen
+    x, y = r * math.cos(ang), r * math.sin(ang)
+    f = np.array(rub_force(x, y, t, **p))
+    n = np.array([math.cos(ang), math.sin(ang)])
+    tangent = np.array([-math.sin(ang), math.cos(ang)])  # blade tip motion for omega > 0
+    assert f @ n == pytest.approx(-p["k_c"] * pen, rel=1e-6)
+    assert f @ tangent * math.copysign(1.0, omega) == pytest.approx(-0.3 * p["k_c"] * pen, rel=1e-6)
+
+
+def test_rub_deformation_zone_wraps_at_180_degrees():
+    base = dict(RUB, gap=1e-6, depth=5e-6, half_width=math.radians(5))
+    # a blade exactly at 180 deg with the rotor centred penetrates depth - gap
+    t = (math.pi - 2 * math.pi / 20) / RUB["omega"]
+    for angle in (math.pi, -math.pi, 3 * math.pi):
+        fx, fy = rub_force(0.0, 0.0, t, **dict(base, angle=angle, friction=0.0))
+        assert fx == pytest.approx(1e9 * 4e-6, rel=1e-6)  # pushed towards +x, away from the zone
+        assert abs(fy) < 1e-3
+
+
+def test_rub_casing_receives_opposite_force():
+    """In the assembled link table the casing DOFs get -g: B has -1 at the second body."""
+    from rotorstudy.solver import build_system, case_from_dict
+    from conftest import ENGINE
+
+    s = build_system(case_from_dict({"engine": str(ENGINE), "rub": {"enabled": True}}), 10000.0)
+    l = s.links.names.index("rub1")
+    g = np.zeros(2 * s.links.n)
+    g[2 * l:2 * l + 2] = [3.0, -4.0]
+    f = s.B @ g
+    dofs = s.assembly.dofs
+    assert f[dofs.index(5, "x")] == 3.0 and f[dofs.index(31, "x")] == -3.0
+    assert f[dofs.index(5, "y")] == -4.0 and f[dofs.index(31, "y")] == 4.0
+    assert f.sum() == 0.0
+
+
+def test_rub_stiffness_matches_finite_difference():
+    args = (20, 1e9, 0.3, 1e-6, 5e-6, math.pi, math.radians(5), 1.0)
+    x, y, ang = -3e-6, 2e-6, 0.1
+    out = rub_kernel(x, y, ang, *args)
+    h = 1e-12
+    num = np.zeros((2, 2))
+    for j, (dx, dy) in enumerate([(h, 0), (0, h)]):
+        fp = np.array(rub_kernel(x + dx, y + dy, ang, *args)[:2])
+        fm = np.array(rub_kernel(x - dx, y - dy, ang, *args)[:2])
+        num[:, j] = -(fp - fm) / (2 * h)
+    assert np.allclose(num, np.array(out[2:]).reshape(2, 2), rtol=1e-5)
+
+
+# ---------------------------------------------------------------- bad input
+@pytest.mark.parametrize("fn, args, kw, key", [
+    (bearing_force, (0, 0, 0), dict(BALL, clearance=0.0), "clearance"),
+    (bearing_force, (0, 0, 0), dict(BALL, c_b=-1.0), "c_b"),
+    (bearing_force, (0, 0, 0), dict(BALL, n_rolling=0), "n_rolling"),
+    (sfd_force, (0, 0, 0, 0), dict(SFD, clearance=-1e-4), "clearance"),
+    (sfd_force, (3e-4, 0, 0, 0), SFD, "eccentricity"),
+    (rub_force, (0, 0, 0), dict(RUB, k_c=0.0), "k_c"),
+    (rub_force, (0, 0, 0), dict(RUB, gap=0.0), "gap"),
+    (rub_force, (0, 0, 0), dict(RUB, n_blades=0), "n_blades"),
+])
+def test_bad_input_gets_a_clear_error(fn, args, kw, key):
+    with pytest.raises(ForceInputError, match=rf"{key}.*allowed"):
+        fn(*args, **kw)
