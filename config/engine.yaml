@@ -129,18 +129,18 @@ springs:
   - {name: cage5, nodes: [40, 24], kx: 1.0e8, ky: 1.0e8, source: "paper Table 5 Group1 / Sec 3"}
   - {name: cage6, nodes: [41, 26], kx: 2.5e7, ky: 2.5e7, source: "paper Table 5 Group1 / Sec 3"}
   # struts housing-casing and mounts casing-ground: not given by the paper
-  - {name: strut_front_a, nodes: [17, 28], kx: 2.0e8, ky: 2.0e8, cx: 0.0, cy: 0.0,
-     source: "reconstructed: front frame, calibrated to Table 3 (calibration.factors.strut_front)"}
-  - {name: strut_front_b, nodes: [21, 30], kx: 2.0e8, ky: 2.0e8, cx: 0.0, cy: 0.0,
-     source: "reconstructed: front frame, calibrated to Table 3 (calibration.factors.strut_front)"}
-  - {name: strut_rear_a, nodes: [23, 32], kx: 2.0e8, ky: 2.0e8, cx: 0.0, cy: 0.0,
-     source: "reconstructed: rear frame, calibrated to Table 3 (calibration.factors.strut_rear)"}
-  - {name: strut_rear_b, nodes: [26, 34], kx: 2.0e8, ky: 2.0e8, cx: 0.0, cy: 0.0,
-     source: "reconstructed: rear frame, calibrated to Table 3 (calibration.factors.strut_rear)"}
-  - {name: mount_front, nodes: [28, ground], kx: 5.0e7, ky: 5.0e7, cx: 0.0, cy: 0.0,
-     source: "reconstructed: calibrated to Table 3 (calibration.factors.mount_front|mount_rear)"}
-  - {name: mount_rear, nodes: [34, ground], kx: 5.0e7, ky: 5.0e7, cx: 0.0, cy: 0.0,
-     source: "reconstructed: calibrated to Table 3 (calibration.factors.mount_front|mount_rear)"}
+  - {name: strut_front_a, nodes: [17, 28], kx: 2.0e8, ky: 2.0e8, cx: 4000, cy: 4000,
+     source: {"*": "reconstructed: front frame, calibrated to Table 3 (calibration.factors.strut_front)", cx: "assumed: 2e-5 s x k, the components' Rayleigh beta, times the uncalibrated k", cy: "assumed: as cx"}}
+  - {name: strut_front_b, nodes: [21, 30], kx: 2.0e8, ky: 2.0e8, cx: 4000, cy: 4000,
+     source: {"*": "reconstructed: front frame, calibrated to Table 3 (calibration.factors.strut_front)", cx: "assumed: 2e-5 s x k, the components' Rayleigh beta, times the uncalibrated k", cy: "assumed: as cx"}}
+  - {name: strut_rear_a, nodes: [23, 32], kx: 2.0e8, ky: 2.0e8, cx: 4000, cy: 4000,
+     source: {"*": "reconstructed: rear frame, calibrated to Table 3 (calibration.factors.strut_rear)", cx: "assumed: 2e-5 s x k, the components' Rayleigh beta, times the uncalibrated k", cy: "assumed: as cx"}}
+  - {name: strut_rear_b, nodes: [26, 34], kx: 2.0e8, ky: 2.0e8, cx: 4000, cy: 4000,
+     source: {"*": "reconstructed: rear frame, calibrated to Table 3 (calibration.factors.strut_rear)", cx: "assumed: 2e-5 s x k, the components' Rayleigh beta, times the uncalibrated k", cy: "assumed: as cx"}}
+  - {name: mount_front, nodes: [28, ground], kx: 5.0e7, ky: 5.0e7, cx: 1000, cy: 1000,
+     source: {"*": "reconstructed: calibrated to Table 3 (calibration.factors.mount_front, mount_rear)", cx: "assumed: 2e-5 s x k, the components' Rayleigh beta, times the uncalibrated k", cy: "assumed: as cx"}}
+  - {name: mount_rear, nodes: [34, ground], kx: 5.0e7, ky: 5.0e7, cx: 1000, cy: 1000,
+     source: {"*": "reconstructed: calibrated to Table 3 (calibration.factors.mount_front, mount_rear)", cx: "assumed: 2e-5 s x k, the components' Rayleigh beta, times the uncalibrated k", cy: "assumed: as cx"}}
 
 bearings:
   # ball bearings: exponent 3/2 (eq 1); roller bearings: 10/9 (eq 2), per Table 4's C_b units

@@ -42,7 +42,8 @@ class Modes:
         Complex displacement mode shapes, one column per mode (DOF order of the assembly).
     whirl : list of str
         ``"forward"`` or ``"backward"`` (or ``"planar"``) per mode, from the
-        orbit of the node with the largest motion.
+        orbit of the node with the largest motion; ``"standstill"`` when no
+        spool turns (the x/y pairs are then degenerate and have no sense).
     """
 
     frequency_hz: np.ndarray
@@ -113,7 +114,8 @@ def modal_analysis(assembly: Assembly, speeds: dict | None = None, damped: bool 
         damped_hz=lam.imag / (2 * np.pi),
         damping_ratio=-lam.real / wn,
         shapes=shapes,
-        whirl=[_whirl_direction(shapes[:, i], assembly) for i in range(shapes.shape[1])],
+        whirl=[_whirl_direction(shapes[:, i], assembly) if any((speeds or {}).values()) else "standstill"
+               for i in range(shapes.shape[1])],
     )
 
 

@@ -30,6 +30,7 @@ from ..yamlio import load_yaml
 INTEGRATION_DEFAULTS = {
     "steps_per_revolution": 256,
     "rho_inf": 0.8,
+    "max_time_step": 5.0e-5,
     "transient_revolutions": 100,
     "record_revolutions": 64,
     "newton_tol": 1.0e-10,
@@ -104,6 +105,7 @@ CASE_SCHEMA = {
             "properties": {
                 "steps_per_revolution": {"type": "integer", "minimum": 8, "maximum": 100000},
                 "rho_inf": {"type": "number", "minimum": 0, "maximum": 1},
+                "max_time_step": _POSITIVE,
                 "transient_revolutions": {"type": "number", "minimum": 0},
                 "record_revolutions": {"type": "integer", "minimum": 1},
                 "newton_tol": _POSITIVE,

@@ -191,8 +191,21 @@ def build_system(case: Case, rpm: float, engine: Engine | None = None) -> System
         exc_phase=np.array(exc_phase, dtype=float),
     )
     centre_rubs_on_static_position(system)
-    set_time_step(system, int(case.integration["steps_per_revolution"]))
+    set_time_step(system, steps_per_revolution(case, rpm))
     return system
+
+
+def steps_per_revolution(case: Case, rpm: float) -> int:
+    """The case's steps per reference revolution, raised so that ``dt <= max_time_step``.
+
+    At low speed a fixed number of steps per revolution gives time steps so
+    long that the bearing contacts (ball-pass and VC frequencies, contact
+    resonances near 20 kHz) are poorly resolved and Newton struggles; the cap
+    keeps ``dt`` at most ``max_time_step`` (default 50 us).
+    """
+    n = int(case.integration["steps_per_revolution"])
+    period = 60.0 / rpm
+    return max(n, int(np.ceil(period / float(case.integration["max_time_step"]))))
 
 
 def set_time_step(system: System, steps_per_revolution: int) -> None:

@@ -1,0 +1,29 @@
+# Two entry points, both self-contained on a fresh machine:
+#   make study   set up the environment and run the full paper study (snakemake -j2)
+#   make test    set up the environment and run the test suite
+VENV ?= .venv
+PY := $(VENV)/bin/python
+SNAKEMAKE := $(VENV)/bin/snakemake
+JOBS ?= 2
+
+.PHONY: setup study test benchmark clean
+
+setup: $(VENV)/.installed
+
+$(VENV)/.installed: pyproject.toml
+	python3 -m venv $(VENV)
+	$(VENV)/bin/pip install --quiet --upgrade pip
+	$(VENV)/bin/pip install --quiet -e '.[test]'
+	touch $@
+
+study: setup
+	$(SNAKEMAKE) -j$(JOBS)
+
+test: setup
+	$(PY) -m pytest
+
+benchmark: setup
+	$(PY) benchmarks/run.py
+
+clean:
+	rm -rf results/* .snakemake

@@ -1,0 +1,162 @@
+"""Integrator physics: energy, modal solution, an independent stiff ODE solver, step refinement, divergence."""
+import copy
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+from scipy.integrate import solve_ivp
+
+from rotorstudy.engine.model import build_engine
+from rotorstudy.solver import (SimulationError, advance, build_system, case_from_dict, run_operating_point,
+                               start_state)
+from rotorstudy.solver.simulate import State
+from rotorstudy.yamlio import load_yaml
+
+from conftest import ENGINE
+
+DATA = Path(__file__).parent / "data"
+PAPER = dict(engine=str(ENGINE), speed_ratio=1.5, supports=dict(sfds=["sfd2", "sfd3", "sfd4", "sfd6"]),
+             unbalance=[dict(node=5, value=1e-5), dict(node=14, value=2e-5)], record_nodes=[5, 14])
+
+
+def linear_engine(tmp_path, damped: bool, gravity: bool = False):
+    doc = load_yaml((DATA / "single_rotor.yaml").read_bytes())
+    for c in doc["components"]:
+        c["rayleigh"] = dict(alpha=2.0 if damped else 0.0, beta=2e-5 if damped else 0.0, source="test")
+    if gravity:
+        doc["gravity"] = dict(g=9.81, source="test")
+    p = tmp_path / "engine.yaml"
+    import yaml
+
+    p.write_text(yaml.safe_dump(doc))
+    return p
+
+
+def free_vibration_system(tmp_path, damped, rho_inf, steps):
+    eng = linear_engine(tmp_path, damped)
+    case = case_from_dict(dict(engine=str(eng), supports=dict(variant="linear"),
+                               integration=dict(steps_per_revolution=steps, rho_inf=rho_inf)))
+    s = build_system(case, 6000.0)
+    rng = np.random.default_rng(3)
+    q0 = np.linalg.solve(s.assembly.K, rng.normal(size=s.n) * 100.0)  # a smooth initial deflection
+    return s, q0
+
+
+def test_linear_undamped_spinning_conserves_energy(tmp_path):
+    """Trapezoidal rule (rho_inf = 1): gyroscopic forces do no work; energy stays to round-off."""
+    s, q0 = free_vibration_system(tmp_path, damped=False, rho_inf=1.0, steps=64)
+    a = s.assembly
+    assert np.abs(s.Ct).max() > 0  # gyroscopic terms are present
+    st = State(0.0, q0.copy(), np.zeros(s.n), np.linalg.solve(a.M, -a.K @ q0))
+    e0 = 0.5 * q0 @ a.K @ q0
+    energies = []
+    for _ in range(20):
+        advance(s, st, 100)
+        energies.append(0.5 * st.v @ a.M @ st.v + 0.5 * st.q @ a.K @ st.q)
+    assert np.max(np.abs(np.array(energies) / e0 - 1.0)) < 1e-9
+
+
+def test_linear_damped_free_decay_matches_modal_solution(tmp_path):
+    s, q0 = free_vibration_system(tmp_path, damped=True, rho_inf=0.8, steps=1024)
+    a = s.assembly
+    n = s.n
+    A = np.block([[np.zeros((n, n)), np.eye(n)],
+                  [-np.linalg.solve(a.M, a.K), -np.linalg.solve(a.M, s.Ct)]])
+    lam, V = np.linalg.eig(A)
+    c = np.linalg.solve(V, np.concatenate([q0, np.zeros(n)]))
+    st = State(0.0, q0.copy(), np.zeros(n), np.linalg.solve(a.M, -a.K @ q0))
+    n_steps = 1024 * 3
+    advance(s, st, n_steps)
+    exact = np.real(V @ (c * np.exp(lam * st.t)))[:n]
+    scale = np.abs(q0).max()
+    assert np.abs(st.q - exact).max() < 2e-3 * scale
+    assert np.abs(exact).max() < 0.9 * scale  # it did decay
+
+
+@pytest.fixture(scope="module")
+def paper_system_short():
+    case = case_from_dict(dict(PAPER, integration=dict(steps_per_revolution=1024)))
+    return build_system(case, 10800.0)
+
+
+def test_matches_independent_stiff_solver(paper_system_short):
+    """Full 152-DOF model with bearings and SFDs against scipy's Radau over half a revolution."""
+    s = paper_system_short
+    a = s.assembly
+    st = start_state(s)
+    y0 = np.concatenate([st.q, st.v])
+    Minv = np.linalg.inv(a.M)
+    n = s.n
+
+    def rhs(t, y):
+        q, v = y[:n], y[n:]
+        g, *_ = s.link_state(q, v, t)
+        return np.concatenate([v, Minv @ (s.external_force(t) + s.B @ g - s.Ct @ v - a.K @ q)])
+
+    n_steps = 512
+    t_end = n_steps * s.dt
+    i5 = a.dofs.index(5, "x")
+    ref = solve_ivp(rhs, (0.0, t_end), y0, method="Radau", rtol=1e-8, atol=1e-13, t_eval=[t_end])
+    assert ref.success
+    advance(s, st, n_steps)
+    moved = np.abs(ref.y[:n, -1] - y0[:n]).max()
+    assert moved > 1e-7  # the window holds real motion
+    assert abs(st.q[i5] - ref.y[i5, -1]) < 0.01 * abs(ref.y[i5, -1] - y0[i5]) + 1e-9
+    rotor = [a.dofs.index(nd, d) for nd in range(1, 17) for d in ("x", "y")]
+    err = np.abs(st.q[rotor] - ref.y[rotor, -1]).max()
+    assert err < 0.02 * np.abs(ref.y[rotor, -1] - y0[rotor]).max()
+
+
+@pytest.mark.parametrize("rpm, rub", [(6300.0, False), (8400.0, False), (42300.0, True)])
+def test_step_refinement_peak_to_peak(rpm, rub):
+    """Halving dt changes the steady peak-to-peak amplitude of nodes 5 and 14 by less than 0.5 %."""
+    pp = []
+    for steps in (256, 512):
+        case = case_from_dict(dict(PAPER, rub=dict(enabled=rub),
+                                   integration=dict(steps_per_revolution=steps, transient_revolutions=120,
+                                                    record_revolutions=48)))
+        s = build_system(case, rpm)
+        rec, _ = run_operating_point(s)
+        pp.append(rec.q.max(axis=0) - rec.q.min(axis=0))
+    change = np.abs(pp[1] / pp[0] - 1.0)
+    assert np.all(change < 0.005), change
+
+
+def test_divergence_names_case_and_speed_and_leaves_no_file(tmp_path):
+    case_file = tmp_path / "bad.yaml"
+    case_file.write_text(
+        f"engine: {ENGINE}\nname: tight-damper\nspeed_ratio: 1.5\nsfd: {{clearance: 1.0e-6}}\n"
+        "unbalance: [{node: 5, value: 1.0e-3}]\nintegration: {transient_revolutions: 5, record_revolutions: 2}\n"
+        "record_nodes: [5]\n")
+    out = tmp_path / "out.nc"
+    proc = subprocess.run([sys.executable, "-m", "rotorstudy.cli", "run", str(case_file), "--speed", "10800",
+                           "-o", str(out)], capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert "tight-damper" in proc.stderr and "10800" in proc.stderr
+    assert not out.exists() and not list(tmp_path.glob("*.nc*"))
+
+
+def test_vc_vibration_peaks_where_eq30_puts_them():
+    """Section 4.1.1: 900/600 rpm, VC peaks at B_n times the rotating frequency (eq 30)."""
+    from rotorstudy.analysis import amplitude_spectrum
+
+    case = case_from_dict(dict(PAPER, integration=dict(steps_per_revolution=128, transient_revolutions=40,
+                                                       record_revolutions=48),
+                               record_nodes=[1, 7, 9, 10, 13, 15]))
+    s = build_system(case, 900.0)
+    rec, _ = run_operating_point(s)
+    f, amp = amplitude_spectrum(rec.t, rec.q)
+    df = f[1] - f[0]
+    for j, (node, d) in enumerate(rec.dofs):
+        if d != "y":
+            continue
+        fr = 15.0 if node in (1, 7) else 10.0
+        bn = 7.2 if node in (1, 7) else 6.75
+        f_vc = bn * fr
+        band = (f > f_vc - 3 * df) & (f < f_vc + 3 * df)
+        near = (f > 0.5 * f_vc) & (f < 1.5 * f_vc) & ~band
+        # a clear peak at the VC frequency, above everything else in +-50 % around it
+        assert amp[band, j].max() > 3.0 * amp[near, j].max(), (node, f[band][np.argmax(amp[band, j])])
