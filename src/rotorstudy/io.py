@@ -88,3 +88,11 @@ def write_netcdf(ds: xr.Dataset, path) -> None:
     finally:
         if tmp.exists():
             tmp.unlink()
+
+
+def log_to(path) -> None:
+    """Send this process's stdout and stderr to a log file (workflow scripts)."""
+    import sys
+
+    fh = open(path, "w", buffering=1)
+    sys.stdout = sys.stderr = fh

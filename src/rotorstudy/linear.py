@@ -132,3 +132,15 @@ def _save(fig, out_png) -> None:
     fig.savefig(tmp, dpi=130)
     plt.close(fig)
     tmp.replace(out_png)
+
+
+def write_critical_speeds(critical: list, path) -> None:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp")
+    with tmp.open("w", newline="") as fh:
+        fh.write("# critical speeds of the linear model: 1x line of each spool crossing a mode (Campbell)\n")
+        w = csv.DictWriter(fh, fieldnames=["spool", "mode", "rpm", "spool_rpm", "frequency_hz", "whirl"])
+        w.writeheader()
+        w.writerows(critical)
+    tmp.replace(path)

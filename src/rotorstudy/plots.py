@@ -67,3 +67,96 @@ def operating_point_figure(ds, node: int, direction: str = "y"):
     fig.suptitle(f"{ds.attrs.get('case_name', '')}: node {node}, rotor1 {ds.attrs.get('reference_rpm', 0):.0f} rpm")
     fig.tight_layout()
     return fig
+
+
+def vc_spectra_figure(ds, nodes, rotor: str, engine_path, fig_name: str):
+    """Spectra of y at the given nodes with the VC frequencies B_n f_r and harmonics marked (Figs 8, 9)."""
+    import json
+
+    from .engine import load_engine
+
+    plt = _plt()
+    engine = load_engine(engine_path)
+    spool_rpm = json.loads(ds.attrs["spool_rpm"])
+    fr = spool_rpm[rotor] / 60.0
+    orders = sorted({round(b.vc_order, 4) for b in engine.bearings if b.spool == rotor})
+    fig, axes = plt.subplots(len(nodes), 1, figsize=(8, 2.3 * len(nodes) + 0.6), sharex=True)
+    f = ds["frequency"].values
+    fmax = 4.5 * max(orders) * fr
+    keep = f <= fmax
+    for ax, node in zip(np.atleast_1d(axes), nodes):
+        a = ds["spectrum"].sel(node=node, direction="y").values * 1e6
+        ax.semilogy(f[keep], np.maximum(a[keep], 1e-8), lw=0.8, color="k")
+        for bn in orders:
+            for h in range(1, 5):
+                ax.axvline(h * bn * fr, color="tab:red", lw=0.8, ls="--", alpha=0.8)
+            ax.annotate(f"f_vc = {bn:g} x {fr:.1f} Hz", (bn * fr, ax.get_ylim()[1]), fontsize=7, color="tab:red",
+                        xytext=(3, -10), textcoords="offset points")
+        ax.axvline(fr, color="tab:blue", lw=0.8, ls=":")
+        ax.set_ylabel("y amplitude (um)")
+        ax.set_title(f"node {node}", fontsize=9)
+        ax.grid(alpha=0.3)
+    np.atleast_1d(axes)[-1].set_xlabel("frequency (Hz)  [red dashed: VC frequency and harmonics; blue: 1x]")
+    rpms = ", ".join(f"{k} {v:.0f} rpm" for k, v in spool_rpm.items())
+    fig.suptitle(f"{fig_name}: frequency response in y of {rotor} ({rpms})")
+    fig.tight_layout()
+    return fig
+
+
+def bifurcation_figure(ds, node: int, spool: str, fig_name: str, description: str, section: str = "common"):
+    """Poincare displacement against the rotor's own speed, one colour per sweep branch."""
+    plt = _plt()
+    var = "poincare_common" if section == "common" and "poincare_common" in ds else f"poincare_{spool}"
+    fig, ax = plt.subplots(figsize=(9, 5))
+    colours = {"up": "k", "down": "tab:orange"}
+    for b in ds["branch"].values:
+        p = ds[var].sel(branch=b, node=node, direction="y").values * 1e6  # (rpm, sample)
+        speed = ds[f"rpm_{spool}"].sel(branch=b).values
+        s = np.broadcast_to(speed[:, None], p.shape)
+        ok = np.isfinite(p)
+        ax.plot(s[ok], p[ok], ",", color=colours.get(str(b), "k"), alpha=0.8, markersize=1)
+        ax.plot([], [], ".", color=colours.get(str(b), "k"), label=f"run-{b}")
+    ax.set_xlabel(f"{spool} speed (rpm)")
+    ax.set_ylabel(f"node {node} y at the Poincare section (um)")
+    what = "common period" if var == "poincare_common" else f"revolution of {spool}"
+    ax.set_title(f"{fig_name}: {spool}, node {node} ({description})\nsection once per {what}", fontsize=10)
+    ax.grid(alpha=0.3)
+    if len(ds["branch"]) > 1:
+        ax.legend()
+    fig.tight_layout()
+    return fig
+
+
+def sfd_step_figure(runs: dict, sfd: dict, step: str, node: int, target: str, rpm: float):
+    """Steady response of a node for the variants of one SFD step and without oil film."""
+    plt = _plt()
+    spec = sfd["steps"][step]
+    units = {"clearance": ("C", 1e3, "mm"), "mu": ("mu", 1.0, "Pa s"), "length": ("L", 1e3, "mm"),
+             "radius": ("R", 1e3, "mm")}
+    sym, scale, unit = units[spec["key"]]
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.5))
+
+    def draw(ds, label, style):
+        y = ds["displacement"].sel(node=node, direction="y").values * 1e6
+        x = ds["displacement"].sel(node=node, direction="x").values * 1e6
+        t = ds["time"].values
+        n = min(len(t), int(6 * ds.attrs["steps_per_revolution"]))
+        ax[0].plot((t[-n:] - t[-n]) * 1e3, y[-n:], style, lw=1.0, label=label)
+        ax[1].plot(x[-n:], y[-n:], style, lw=0.8)
+
+    draw(runs["none"], "no oil film", "k--")
+    for i, val in enumerate(spec["values"]):
+        draw(runs[f"{step}{i}"], f"{sym} = {val * scale:g} {unit}", "-")
+    ax[0].set_xlabel("time (ms, last 6 revolutions)")
+    ax[0].set_ylabel(f"node {node} y (um)")
+    ax[1].set_xlabel("x (um)")
+    ax[1].set_ylabel("y (um)")
+    ax[1].set_aspect("equal", adjustable="datalim")
+    ax[0].legend(fontsize=8)
+    for a in ax:
+        a.grid(alpha=0.3)
+    fixed = ", ".join(f"{k} = {v:g}" for k, v in spec["fixed"].items())
+    fig.suptitle(f"steady response of node {node} ({target}) at rotor1 {rpm:.0f} rpm: step {step}, varying {sym} ({fixed}, SI)",
+                 fontsize=10)
+    fig.tight_layout()
+    return fig

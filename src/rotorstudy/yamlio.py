@@ -32,3 +32,28 @@ NumberLoader.add_implicit_resolver(
 def load_yaml(text):
     """Parse YAML text (or bytes) with :class:`NumberLoader`."""
     return yaml.load(text, Loader=NumberLoader)
+
+
+_FLOAT_12 = re.compile(r"^[-+]?(?:[0-9][0-9_]*)?\.?[0-9_]*[eE][-+]?[0-9]+$")
+
+
+def numbers_as_floats(obj):
+    """Turn strings such as ``'1.5e10'`` (YAML 1.1 leaves them strings) into floats, recursively.
+
+    For documents that were parsed by another YAML reader, e.g. Snakemake's
+    ``configfile``; returns the converted object (dicts and lists in place).
+    """
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            obj[k] = numbers_as_floats(v)
+        return obj
+    if isinstance(obj, list):
+        for i, v in enumerate(obj):
+            obj[i] = numbers_as_floats(v)
+        return obj
+    if isinstance(obj, str) and _FLOAT_12.match(obj):
+        try:
+            return float(obj)
+        except ValueError:
+            return obj
+    return obj

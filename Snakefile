@@ -1,0 +1,23 @@
+# rotorstudy: the paper's Sections 3-4 from config/config.yaml.
+#   snakemake -j2                      everything (figures, tables, gathered sweeps)
+#   snakemake results/figures/fig16a.png   one figure and what it needs
+from pathlib import Path
+
+report: "workflow/report/workflow.rst"
+
+# the paper's study by default; `--configfile other.yaml` replaces it instead of merging into it
+if not workflow.overwrite_configfiles:
+
+    configfile: "config/config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/modal.smk"
+include: "workflow/rules/vc.smk"
+include: "workflow/rules/sweeps.smk"
+include: "workflow/rules/sfd.smk"
+
+
+rule all:
+    input:
+        all_outputs(),

@@ -1,0 +1,127 @@
+# The paper's studies (Sections 3 and 4) as data. `snakemake -j2` runs them all.
+# Every case of a study is `defaults`, then its support group, then its own keys
+# (deep-merged). Case keys are those of a case file (see config/README.md).
+# Values marked "assumed" are not in the paper.
+
+engine: config/engine.yaml
+
+# Table 5: support (squirrel-cage) stiffness at the six supports, N/m
+support_groups:
+  group1: {cage1: 1.0e8, cage2: 2.5e7, cage3: 2.5e7, cage4: 2.5e7, cage5: 1.0e8, cage6: 2.5e7}
+  group2: {cage1: 5.0e7, cage2: 1.5e7, cage3: 1.5e7, cage4: 1.0e7, cage5: 5.0e7, cage6: 1.5e7}
+
+# Section 4.1: SFDs on bearings 2, 3, 4, 6; speed ratio 1.5; unbalances at nodes 5 and 14
+defaults:
+  speed_ratio: 1.5
+  supports: {variant: nonlinear, sfds: [sfd2, sfd3, sfd4, sfd6]}
+  bearing_clearance: 1.0e-6
+  unbalance:
+    - {node: 5, value: 1.0e-5}
+    - {node: 14, value: 2.0e-5}
+  rub: {enabled: false}
+  integration:
+    steps_per_revolution: 256     # assumed: step refinement changes p-p by < 0.5 % (tests/test_solver.py)
+    rho_inf: 0.8                  # assumed: damps contact modes far above the response
+    transient_revolutions: 40     # continuation from the previous speed inside a chunk
+    record_revolutions: 48        # 16 common periods at speed ratio 1.5
+  record_nodes: [5, 14]
+
+# Speed sweeps: omega1 from 6300 to 42300 rpm on a 150 rpm grid (241 speeds)
+sweep:
+  rpm_start: 6300.0
+  rpm_stop: 42300.0
+  rpm_step: 150.0
+  chunk_size: 16                  # speeds per job
+  first_transient_revolutions: 150  # at a chunk's first speed, from the static equilibrium
+  direction: up                   # up, down or both (run-up and run-down branches)
+
+# Bifurcation studies: each gathers to results/sweeps/<study>.nc and draws its figures
+studies:
+  norub_g1_c1um:
+    description: "no rub, Group1 supports, bearing clearance 1 um"
+    group: group1
+    case: {bearing_clearance: 1.0e-6}
+    figures: {fig10a: {node: 5, spool: rotor1}, fig11a: {node: 14, spool: rotor2}}
+  norub_g1_c10um:
+    description: "no rub, Group1 supports, bearing clearance 10 um"
+    group: group1
+    case: {bearing_clearance: 1.0e-5}
+    figures: {fig10b: {node: 5, spool: rotor1}, fig11b: {node: 14, spool: rotor2}}
+  norub_g2_c1um:
+    description: "no rub, Group2 supports, bearing clearance 1 um"
+    group: group2
+    case: {bearing_clearance: 1.0e-6}
+    figures: {fig10c: {node: 5, spool: rotor1}, fig11c: {node: 14, spool: rotor2}}
+  linrub_kc_high:
+    description: "linear supports (Group2 springs), rub k_c = 1e9 N/m (higher; assumed, as Sec 4.2.2)"
+    group: group2
+    case:
+      supports: {variant: linear, sfds: []}
+      rub: {enabled: true, k_c: 1.0e9, n_blades: 20, friction: 0.3, gap: 1.0e-6, depth: 5.0e-6, angle_deg: 180.0, half_width_deg: 5.0}
+    figures: {fig14a: {node: 5, spool: rotor1}, fig15a: {node: 14, spool: rotor2}}
+  linrub_kc_low:
+    description: "linear supports (Group2 springs), rub k_c = 1e8 N/m (lower; assumed)"
+    group: group2
+    case:
+      supports: {variant: linear, sfds: []}
+      rub: {enabled: true, k_c: 1.0e8, n_blades: 20, friction: 0.3, gap: 1.0e-6, depth: 5.0e-6, angle_deg: 180.0, half_width_deg: 5.0}
+    figures: {fig14b: {node: 5, spool: rotor1}, fig15b: {node: 14, spool: rotor2}}
+  nlrub_r15_c1um:
+    description: "nonlinear supports (Group2) + rub k_c = 1e9 N/m, speed ratio 1.5, clearance 1 um"
+    group: group2
+    case:
+      speed_ratio: 1.5
+      bearing_clearance: 1.0e-6
+      rub: {enabled: true, k_c: 1.0e9}
+    figures: {fig16a: {node: 5, spool: rotor1}, fig17a: {node: 14, spool: rotor2}}
+  nlrub_r10_c1um:
+    description: "nonlinear supports (Group2) + rub k_c = 1e9 N/m, speed ratio 1.0, clearance 1 um"
+    group: group2
+    case:
+      speed_ratio: 1.0
+      bearing_clearance: 1.0e-6
+      rub: {enabled: true, k_c: 1.0e9}
+    figures: {fig16b: {node: 5, spool: rotor1}, fig17b: {node: 14, spool: rotor2}}
+  nlrub_r15_c10um:
+    description: "nonlinear supports (Group2) + rub k_c = 1e9 N/m, speed ratio 1.5, clearance 10 um (larger; assumed as Fig 10b)"
+    group: group2
+    case:
+      speed_ratio: 1.5
+      bearing_clearance: 1.0e-5
+      rub: {enabled: true, k_c: 1.0e9}
+    figures: {fig16c: {node: 5, spool: rotor1}, fig17c: {node: 14, spool: rotor2}}
+  nlrub_r10_c10um:
+    description: "nonlinear supports (Group2) + rub k_c = 1e9 N/m, speed ratio 1.0, clearance 10 um"
+    group: group2
+    case:
+      speed_ratio: 1.0
+      bearing_clearance: 1.0e-5
+      rub: {enabled: true, k_c: 1.0e9}
+    figures: {fig16d: {node: 5, spool: rotor1}, fig17d: {node: 14, spool: rotor2}}
+
+# Section 4.1.1: varying-compliance vibration at omega1 = 900 rpm, omega2 = 600 rpm
+vc:
+  rpm: 900.0
+  group: group1
+  case:
+    integration: {transient_revolutions: 40, record_revolutions: 48}
+    record_nodes: [1, 7, 9, 10, 13, 15]
+  figures:
+    fig08: {nodes: [1, 7], rotor: rotor1}
+    fig09: {nodes: [9, 10, 13, 15], rotor: rotor2}
+
+# Section 4.1.3: SFD parameter steps; each step keeps the value chosen in the previous one.
+# Efficiency = 1 - A / A0, A = steady peak-to-peak y displacement of the node, A0 the same
+# engine without oil film (no SFD; squirrel cages kept).
+sfd:
+  group: group1
+  case:
+    integration: {transient_revolutions: 150, record_revolutions: 48}
+  targets:
+    rotor1: {node: 5, rpm: 10800.0, table: table6, figure: fig12}
+    rotor2: {node: 14, rpm_rotor2: 10200.0, table: table7, figure: fig13}
+  steps:
+    a: {key: clearance, values: [2.0e-4, 1.0e-4, 5.0e-5], fixed: {mu: 3.8e-3, length: 0.015, radius: 0.04}}
+    b: {key: mu, values: [3.8e-3, 7.6e-3, 1.14e-2], fixed: {clearance: 1.0e-4, length: 0.015, radius: 0.04}}
+    c: {key: length, values: [0.010, 0.015, 0.020], fixed: {clearance: 1.0e-4, mu: 1.14e-2, radius: 0.04}}
+    d: {key: radius, values: [0.040, 0.045, 0.050], fixed: {clearance: 1.0e-4, mu: 1.14e-2, length: 0.020}}

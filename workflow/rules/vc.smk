@@ -1,0 +1,35 @@
+# Section 4.1.1: varying-compliance vibration at 900/600 rpm (Figs 8 and 9).
+rule vc_run:
+    input:
+        engine=ENGINE,
+        code=CODE,
+    output:
+        f"{RES}/vc/vc.nc",
+    params:
+        case=lambda wc: case_dict(config, config["vc"], ROOT),
+        rpm=config["vc"]["rpm"],
+    log:
+        f"{RES}/logs/vc_run.log",
+    benchmark:
+        f"{RES}/benchmarks/snakemake/vc_run.tsv"
+    script:
+        "../scripts/vc_run.py"
+
+
+rule vc_figure:
+    input:
+        result=f"{RES}/vc/vc.nc",
+        code=CODE,
+    output:
+        report(f"{RES}/figures/{{fig}}.png", caption="../report/vc.rst", category="VC vibration"),
+    wildcard_constraints:
+        fig="fig08|fig09",
+    params:
+        spec=lambda wc: config["vc"]["figures"][wc.fig],
+        engine=ENGINE,
+    log:
+        f"{RES}/logs/vc_figure/{{fig}}.log",
+    benchmark:
+        f"{RES}/benchmarks/snakemake/vc_figure/{{fig}}.tsv"
+    script:
+        "../scripts/vc_figure.py"

@@ -1,0 +1,107 @@
+# JSON schema (draft 2020-12) of config/config.yaml; checked before any job runs.
+# The case keys inside `defaults` and `case` are checked again by rotorstudy's case schema.
+$schema: "https://json-schema.org/draft/2020-12/schema"
+type: object
+additionalProperties: false
+required: [engine, support_groups, defaults, sweep, studies, vc, sfd]
+$defs:
+  positive: {type: number, exclusiveMinimum: 0}
+  case: {type: object}
+  spring_set:
+    type: object
+    additionalProperties: {type: number, exclusiveMinimum: 0}
+properties:
+  engine: {type: string}
+  support_groups:
+    type: object
+    minProperties: 1
+    additionalProperties: {$ref: "#/$defs/spring_set"}
+  defaults: {$ref: "#/$defs/case"}
+  sweep:
+    type: object
+    additionalProperties: false
+    required: [rpm_start, rpm_stop, rpm_step, chunk_size, first_transient_revolutions]
+    properties:
+      rpm_start: {$ref: "#/$defs/positive"}
+      rpm_stop: {$ref: "#/$defs/positive"}
+      rpm_step: {$ref: "#/$defs/positive"}
+      chunk_size: {type: integer, minimum: 1, maximum: 1000}
+      first_transient_revolutions: {type: number, minimum: 0}
+      direction: {enum: [up, down, both]}
+  studies:
+    type: object
+    minProperties: 1
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [description, figures]
+      properties:
+        description: {type: string}
+        group: {type: string}
+        case: {$ref: "#/$defs/case"}
+        figures:
+          type: object
+          propertyNames: {pattern: "^fig1[014567][a-d]$"}
+          additionalProperties:
+            type: object
+            additionalProperties: false
+            required: [node, spool]
+            properties:
+              node: {type: integer, minimum: 1}
+              spool: {type: string}
+              section: {enum: [common, own]}
+  vc:
+    type: object
+    additionalProperties: false
+    required: [rpm, figures]
+    properties:
+      rpm: {$ref: "#/$defs/positive"}
+      group: {type: string}
+      case: {$ref: "#/$defs/case"}
+      figures:
+        type: object
+        propertyNames: {enum: [fig08, fig09]}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [nodes, rotor]
+          properties:
+            nodes: {type: array, items: {type: integer, minimum: 1}, minItems: 1}
+            rotor: {type: string}
+  sfd:
+    type: object
+    additionalProperties: false
+    required: [targets, steps]
+    properties:
+      group: {type: string}
+      case: {$ref: "#/$defs/case"}
+      targets:
+        type: object
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [node, table, figure]
+          properties:
+            node: {type: integer, minimum: 1}
+            rpm: {$ref: "#/$defs/positive"}
+            rpm_rotor2: {$ref: "#/$defs/positive"}
+            table: {enum: [table6, table7]}
+            figure: {enum: [fig12, fig13]}
+      steps:
+        type: object
+        propertyNames: {pattern: "^[a-z]$"}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [key, values, fixed]
+          properties:
+            key: {enum: [clearance, mu, length, radius]}
+            values: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1}
+            fixed:
+              type: object
+              additionalProperties: false
+              properties:
+                clearance: {$ref: "#/$defs/positive"}
+                mu: {$ref: "#/$defs/positive"}
+                length: {$ref: "#/$defs/positive"}
+                radius: {$ref: "#/$defs/positive"}

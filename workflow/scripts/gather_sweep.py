@@ -1,0 +1,6 @@
+from rotorstudy.io import log_to, write_netcdf
+from rotorstudy.study import gather
+
+log_to(snakemake.log[0])
+by_branch = {b: [p for p in snakemake.input.chunks if f"/{b}_chunk" in p] for b in snakemake.params.branches}
+write_netcdf(gather(by_branch), snakemake.output[0])
