@@ -1,0 +1,84 @@
+"""The Snakemake study: a tiny config end to end, the full default config as a dry run, bad config."""
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import xarray as xr
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+TINY = ROOT / "tests" / "data" / "config_tiny.yaml"
+
+
+def smk(*args, cwd=ROOT):
+    return subprocess.run([*SNAKEMAKE, "-s", str(ROOT / "Snakefile"), *args], cwd=cwd, capture_output=True, text=True)
+
+
+def test_full_default_config_dry_run():
+    proc = smk("-n", "--quiet", "rules")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    out = proc.stdout + proc.stderr
+    for rule in ("sweep_chunk", "gather_sweep", "bifurcation_figure", "sfd_case", "table3", "vc_run"):
+        assert rule in out
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    work = tmp_path_factory.mktemp("wf")
+    proc = smk("-j2", "--configfile", str(TINY), "--directory", str(work))
+    assert proc.returncode == 0, proc.stderr[-4000:]
+    return work
+
+
+def test_tiny_study_end_to_end(tiny_run):
+    res = tiny_run / "results"
+    for f in ["tables/table3.csv", "tables/table6.csv", "tables/table7.csv", "figures/fig07_modes.png",
+              "figures/fig08.png", "figures/fig09.png", "figures/fig10a.png", "figures/fig11a.png",
+              "figures/fig16a.png", "figures/fig12a.png", "figures/fig13a.png", "sweeps/norub.nc", "sweeps/rub.nc"]:
+        assert (res / f).stat().st_size > 0, f
+    ds = xr.load_dataset(res / "sweeps" / "rub.nc")
+    assert list(ds["rpm"].values) == [20000.0, 23000.0, 26000.0]
+    assert ds["peak_to_peak"].attrs["units"] == "m"
+    assert "rotorstudy_version" in ds.attrs and "case_yaml" in ds.attrs
+    assert (res / "logs" / "sweep_chunk" / "rub" / "up_chunk0.log").exists()
+
+
+def test_second_run_has_nothing_to_do(tiny_run):
+    proc = smk("-n", "--configfile", str(TINY), "--directory", str(tiny_run))
+    assert proc.returncode == 0
+    assert "Nothing to be done" in proc.stdout + proc.stderr
+
+
+def test_regenerating_a_table_recomputes_nothing(tiny_run):
+    (tiny_run / "results" / "tables" / "table6.csv").unlink()
+    proc = smk("-n", "--configfile", str(TINY), "--directory", str(tiny_run), "results/tables/table6.csv")
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0
+    assert "sfd_table_rotor1" in out and "sfd_case" not in out and "sweep_chunk" not in out
+
+
+def test_editing_one_study_reruns_only_that_study(tiny_run, tmp_path):
+    text = TINY.read_text().replace("case: {rub: {enabled: true, k_c: 1.0e9}}", "case: {rub: {enabled: true, k_c: 5.0e8}}")
+    edited = tmp_path / "edited.yaml"
+    edited.write_text(text)
+    proc = smk("-n", "--configfile", str(edited), "--directory", str(tiny_run))
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0
+    assert "sweeps/rub/up_chunk0.nc" in out
+    assert "sweeps/norub/up_chunk0.nc" not in out
+
+
+@pytest.mark.parametrize("edit, key", [
+    (("chunk_size: 2", "chunk_size: two"), "sweep.chunk_size"),
+    (("rpm_step: 3000.0", "rpm_step: -3.0"), "sweep.rpm_step"),
+    (("  norub:\n", "  norub:\n    colour: red\n"), "studies.norub"),
+])
+def test_bad_config_stops_before_any_job(tmp_path, edit, key):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(TINY.read_text().replace(*edit))
+    proc = smk("-n", "--configfile", str(bad), "--directory", str(tmp_path))
+    assert proc.returncode != 0
+    assert key in proc.stdout + proc.stderr
