@@ -116,13 +116,17 @@ def bifurcation_figure(ds, node: int, spool: str, fig_name: str, description: st
         ok = np.isfinite(p)
         ax.plot(s[ok], p[ok], ",", color=colours.get(str(b), "k"), alpha=0.8, markersize=1)
         ax.plot([], [], ".", color=colours.get(str(b), "k"), label=f"run-{b}")
+        if "diverged" in ds:
+            bad = ds["diverged"].sel(branch=b).values.astype(bool)
+            if bad.any():
+                ax.plot(speed[bad], np.zeros(bad.sum()), "rx", ms=6, label="diverged (see dataset attrs)")
     ax.set_xlabel(f"{spool} speed (rpm)")
     ax.set_ylabel(f"node {node} y at the Poincare section (um)")
     what = "common period" if var == "poincare_common" else f"revolution of {spool}"
     ax.set_title(f"{fig_name}: {spool}, node {node} ({description})\nsection once per {what}", fontsize=10)
     ax.grid(alpha=0.3)
-    if len(ds["branch"]) > 1:
-        ax.legend()
+    if len(ds["branch"]) > 1 or ("diverged" in ds and bool(ds["diverged"].any())):
+        ax.legend(fontsize=8)
     fig.tight_layout()
     return fig
 

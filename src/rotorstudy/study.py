@@ -17,7 +17,8 @@ from . import __version__
 from .analysis.signals import peak_to_peak, poincare_section
 from .engine.modal import RPM, spool_speeds
 from .engine.model import load_engine, validate_against_schema
-from .solver import build_system, case_from_dict, restart_state, run_operating_point, start_state
+from .solver import (SimulationError, build_system, case_from_dict, restart_state, run_operating_point,
+                     start_state)
 from .yamlio import load_yaml
 
 
@@ -107,7 +108,7 @@ def sweep_chunk(case_doc: dict, rpms, first_transient: float, name: str, n_sampl
     state, and keeps Poincare sections once per revolution of each spool and
     once per common period, and the peak-to-peak amplitude.
     """
-    case = case_from_dict(case_doc, name)
+    case = case_from_dict(dict(case_doc, name=name), name)
     engine = load_engine(case.engine_path, overrides=case.engine_overrides())
     nodes = list(case.record_nodes)
     record_revs = int(case.integration["record_revolutions"])
@@ -120,6 +121,8 @@ def sweep_chunk(case_doc: dict, rpms, first_transient: float, name: str, n_sampl
     mean = np.zeros((len(rpms), len(nodes), 2))
     newton = np.zeros(len(rpms))
     eps_peak = np.zeros(len(rpms))
+    diverged = np.zeros(len(rpms), dtype=bool)
+    messages = []
     state = None
     for i, rpm in enumerate(rpms):
         system = build_system(case, float(rpm), engine=engine)
@@ -129,7 +132,17 @@ def sweep_chunk(case_doc: dict, rpms, first_transient: float, name: str, n_sampl
         else:
             state = restart_state(system, state)
             transient = None
-        rec, state = run_operating_point(system, state, transient_revolutions=transient)
+        try:
+            rec, state = run_operating_point(system, state, transient_revolutions=transient)
+        except SimulationError as exc:
+            # one diverging speed must not cost the sweep: mark it, log it, and start
+            # the next speed afresh from the static equilibrium
+            diverged[i] = True
+            messages.append(str(exc))
+            print(f"warning: {exc}; speed marked as diverged, next speed restarts from static equilibrium")
+            pp[i] = mean[i] = np.nan
+            state = None
+            continue
         q = rec.q.reshape(len(rec.t), len(nodes), 2)
         pp[i] = peak_to_peak(q)
         mean[i] = q.mean(axis=0)
@@ -155,6 +168,7 @@ def sweep_chunk(case_doc: dict, rpms, first_transient: float, name: str, n_sampl
                  {"units": "m", "long_name": f"Poincare section once per {'common period' if label == 'common' else 'revolution of ' + label}"})
     ds["peak_to_peak"] = (("rpm", "node", "direction"), pp, {"units": "m", "long_name": "steady peak-to-peak displacement"})
     ds["mean"] = (("rpm", "node", "direction"), mean, {"units": "m", "long_name": "steady mean displacement"})
+    ds["diverged"] = ("rpm", diverged, {"long_name": "the integration diverged at this speed (see attrs divergence_messages)"})
     ds["newton_per_step"] = ("rpm", newton, {"units": "1", "long_name": "Newton iterations per time step"})
     ds["sfd_eps_peak"] = ("rpm", eps_peak, {"units": "1", "long_name": "largest SFD eccentricity ratio"})
     for s in spools:
@@ -167,6 +181,7 @@ def sweep_chunk(case_doc: dict, rpms, first_transient: float, name: str, n_sampl
         "common_period_revolutions": -1 if common is None else int(common),
         "integration": json.dumps(case.integration, sort_keys=True),
         "first_transient_revolutions": float(first_transient),
+        "divergence_messages": "\n".join(messages),
         "units": "SI; rpm for speeds",
     })
     return ds
@@ -175,12 +190,15 @@ def sweep_chunk(case_doc: dict, rpms, first_transient: float, name: str, n_sampl
 def gather(paths_by_branch: dict) -> xr.Dataset:
     """Concatenate chunk datasets along speed (sorted) and the branches (run-up, run-down)."""
     per_branch = []
+    messages = []
     for branch, paths in paths_by_branch.items():
         parts = [xr.load_dataset(p) for p in paths]
+        messages += [m for d in parts for m in d.attrs.get("divergence_messages", "").split("\n") if m]
         per_branch.append(xr.concat(parts, dim="rpm", combine_attrs="override").sortby("rpm"))
     ds = xr.concat(per_branch, dim="branch", combine_attrs="override")
     ds = ds.assign_coords(branch=("branch", list(paths_by_branch), {"long_name": "sweep direction"}))
     ds.attrs["chunks"] = sum(len(p) for p in paths_by_branch.values())
+    ds.attrs["divergence_messages"] = "\n".join(messages)
     return ds
 
 

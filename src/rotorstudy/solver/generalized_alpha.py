@@ -341,7 +341,9 @@ def generalized_alpha_run(
                     worst = d
                 r[i] = r_try[i]
             res_norm = trial
-            if worst < newton_tol:
+            # a short step only counts as convergence if it was a full Newton step:
+            # a step cut short by the line search says nothing about the residual
+            if res_norm < newton_tol or (worst < newton_tol and lam == 1.0):
                 converged = True
         if not converged:
             return 4, step, newton_total, eps_peak

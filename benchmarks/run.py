@@ -1,0 +1,215 @@
+"""Speed of rotorstudy on this machine: prints a table and writes results/benchmarks/benchmark.json.
+
+    python benchmarks/run.py            # steps, forces, one chunk, solve_ivp baseline, memory
+    python benchmarks/run.py --scaling  # also -j1 against -j2 on a reduced study (a few minutes)
+
+All numbers are medians of repeated measurements taken side by side in this run.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "src"))
+
+from rotorstudy import __version__  # noqa: E402
+from rotorstudy.forces.links import link_forces  # noqa: E402
+from rotorstudy.solver import advance, build_system, case_from_dict, set_time_step, start_state  # noqa: E402
+from rotorstudy.solver.simulate import State  # noqa: E402
+
+ENGINE = str(ROOT / "config" / "engine.yaml")
+GROUP2 = {f"cage{i}": {"kx": k, "ky": k} for i, k in zip(range(1, 7), [5e7, 1.5e7, 1.5e7, 1e7, 5e7, 1.5e7])}
+BASE = dict(engine=ENGINE, speed_ratio=1.5, supports=dict(sfds=["sfd2", "sfd3", "sfd4", "sfd6"]),
+            unbalance=[dict(node=5, value=1e-5), dict(node=14, value=2e-5)], record_nodes=[5, 14])
+
+
+def median_time(fn, repeat=5):
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times)), times
+
+
+def step_cost(rpm, rub, n_steps=5000):
+    case = case_from_dict(dict(BASE, rub=dict(enabled=rub), supports=dict(BASE["supports"], springs=GROUP2)))
+    s = build_system(case, rpm)
+    st = start_state(s)
+    advance(s, st, 2000)  # past the start transient and the compilation
+    med, _ = median_time(lambda: advance(s, st, n_steps))
+    return 1e6 * med / n_steps, s
+
+
+def force_cost(system, n=200000):
+    from numba import njit
+
+    L = system.links
+
+    @njit(cache=False)
+    def loop(n, r, rd, kinds, params, omegas, g, km, dm):
+        acc = 0.0
+        for k in range(n):
+            acc += link_forces(r, rd, k * 1e-6, kinds, params, omegas, g, km, dm)
+        return acc
+
+    st = start_state(system)
+    advance(system, st, 500)
+    r = system.B.T @ st.q
+    rd = system.B.T @ st.v
+    g = np.zeros(2 * L.n)
+    km = np.zeros((L.n, 2, 2))
+    dm = np.zeros((L.n, 2, 2))
+    loop(10, r, rd, L.kinds, L.params, system.omegas, g, km, dm)
+    med, _ = median_time(lambda: loop(n, r, rd, L.kinds, L.params, system.omegas, g, km, dm))
+    return 1e6 * med / n
+
+
+def chunk_cost():
+    from rotorstudy.study import sweep_chunk
+
+    doc = dict(BASE, supports=dict(BASE["supports"], springs=GROUP2), rub=dict(enabled=True),
+               integration=dict(transient_revolutions=40, record_revolutions=48))
+    rpms = list(6300.0 + 150.0 * np.arange(16) + 150.0 * 16 * 4)  # the fifth chunk of a sweep
+    t0 = time.perf_counter()
+    sweep_chunk(doc, rpms, 150.0, "benchmark")
+    return time.perf_counter() - t0, rpms
+
+
+def solve_ivp_baseline(rpm=10800.0, revolutions=2.0):
+    """RK45 (rtol 1e-6) on the same equations against our integrator, both against a fine reference."""
+    from scipy.integrate import solve_ivp
+
+    case = case_from_dict(dict(BASE, rub=dict(enabled=False)))
+    s = build_system(case, rpm)
+    st0 = start_state(s)
+    a = s.assembly
+    n = s.n
+    Minv = np.linalg.inv(a.M)
+
+    def rhs(t, y):
+        q, v = y[:n], y[n:]
+        g, *_ = s.link_state(q, v, t)
+        return np.concatenate([v, Minv @ (s.external_force(t) + s.B @ g - s.Ct @ v - a.K @ q)])
+
+    t_end = revolutions * 60.0 / rpm
+    y0 = np.concatenate([st0.q, st0.v])
+    watch = [a.dofs.index(5, "x"), a.dofs.index(5, "y"), a.dofs.index(14, "x"), a.dofs.index(14, "y")]
+
+    t0 = time.perf_counter()
+    ref = solve_ivp(rhs, (0.0, t_end), y0, method="Radau", rtol=1e-9, atol=1e-14, t_eval=[t_end])
+    t_ref = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    rk = solve_ivp(rhs, (0.0, t_end), y0, method="RK45", rtol=1e-6, atol=1e-12, t_eval=[t_end])
+    t_rk = time.perf_counter() - t0
+
+    def ours(steps):
+        set_time_step(s, steps)
+        n_steps = int(round(revolutions * steps))
+
+        def run():
+            st = State(0.0, st0.q.copy(), st0.v.copy(), st0.a.copy())
+            advance(s, st, n_steps)
+            return st
+
+        t_run, _ = median_time(run, 3)
+        return t_run, run().q
+
+    ours(256)  # compile
+    t_ours, q_ours = ours(256)
+    disp = ref.y[:n, -1] - y0[:n]
+    scale = np.abs(disp[watch]).max()
+    err_ours = float(np.abs(q_ours[watch] - ref.y[watch, -1]).max() / scale)
+    err_rk = float(np.abs(rk.y[watch, -1] - ref.y[watch, -1]).max() / scale)
+    return dict(window_s=t_end, rpm=rpm, reference="scipy Radau rtol 1e-9 atol 1e-14", reference_wall_s=t_ref,
+                rk45_wall_s=t_rk, rk45_rhs_evaluations=int(rk.nfev), rotorstudy_wall_s=t_ours,
+                rotorstudy_steps_per_revolution=256, speedup=t_rk / t_ours,
+                rk45_relative_error=err_rk, rotorstudy_relative_error=err_ours)
+
+
+def peak_memory_of_chunk():
+    code = (
+        "import resource, sys; sys.path.insert(0, %r)\n"
+        "from benchmarks.run import chunk_cost\n"
+        "chunk_cost()\n"
+        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n" % str(ROOT)
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
+    return int(out.stdout.strip().splitlines()[-1]) / 1024.0  # MiB (ru_maxrss is in KiB on Linux)
+
+
+def scaling():
+    cfg = ROOT / "benchmarks" / "config_scaling.yaml"
+    out = {}
+    for j in (1, 2):
+        work = ROOT / "results" / "benchmarks" / f"scaling_j{j}"
+        subprocess.run(["rm", "-rf", str(work)], check=True)
+        work.mkdir(parents=True)
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), f"-j{j}", "--quiet",
+                        "--configfile", str(cfg), "--directory", str(work)], check=True, capture_output=True)
+        out[f"j{j}_s"] = time.perf_counter() - t0
+    out["speedup_j2_over_j1"] = out["j1_s"] / out["j2_s"]
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--scaling", action="store_true")
+    ap.add_argument("-o", "--output", default=str(ROOT / "results" / "benchmarks" / "benchmark.json"))
+    args = ap.parse_args()
+    res = dict(rotorstudy_version=__version__, machine=platform.processor() or platform.machine(),
+               cpus=os.cpu_count(), python=platform.python_version())
+    steps = {}
+    for label, rpm, rub in [("low speed 6300 rpm", 6300.0, False), ("near 1st critical 8400 rpm", 8400.0, False),
+                            ("top speed 42300 rpm + rub", 42300.0, True)]:
+        us, system = step_cost(rpm, rub)
+        steps[label] = dict(rpm=rpm, rub=rub, us_per_step=us, links=len(system.links.names), dofs=system.n)
+    res["integrator_step"] = steps
+    res["force_evaluation_us"] = force_cost(system)
+    res["force_evaluation_links"] = "6 bearings x 18 elements, 4 SFDs, 1 rub x 20 blades"
+    wall, rpms = chunk_cost()
+    res["sweep_chunk"] = dict(speeds=len(rpms), rpm_range=[rpms[0], rpms[-1]], wall_s=wall,
+                              note="nonlinear supports Group2 + rub, 40 transient + 48 recorded revolutions per speed, "
+                                   "150 at the first")
+    res["solve_ivp_baseline"] = solve_ivp_baseline()
+    res["peak_memory_chunk_mib"] = peak_memory_of_chunk()
+    if args.scaling:
+        res["scaling"] = scaling()
+
+    print(f"rotorstudy {__version__} on {res['machine']} ({res['cpus']} cores)")
+    print(f"{'measurement':<44} {'value':>14}")
+    for label, d in steps.items():
+        print(f"{'us per step, ' + label:<44} {d['us_per_step']:>14.2f}")
+    print(f"{'us per evaluation of all link forces':<44} {res['force_evaluation_us']:>14.3f}")
+    print(f"{'s per sweep chunk (16 speeds, with rub)':<44} {wall:>14.2f}")
+    b = res["solve_ivp_baseline"]
+    print(f"{'solve_ivp RK45 wall (s), 2 revs at 10800':<44} {b['rk45_wall_s']:>14.3f}")
+    print(f"{'rotorstudy wall (s), same window':<44} {b['rotorstudy_wall_s']:>14.4f}")
+    print(f"{'speed-up over RK45':<44} {b['speedup']:>14.1f}")
+    print(f"{'RK45 relative error vs Radau reference':<44} {b['rk45_relative_error']:>14.2e}")
+    print(f"{'rotorstudy relative error vs reference':<44} {b['rotorstudy_relative_error']:>14.2e}")
+    print(f"{'peak memory of one chunk job (MiB)':<44} {res['peak_memory_chunk_mib']:>14.1f}")
+    if args.scaling:
+        sc = res["scaling"]
+        print(f"{'reduced study -j1 (s)':<44} {sc['j1_s']:>14.1f}")
+        print(f"{'reduced study -j2 (s)':<44} {sc['j2_s']:>14.1f}")
+        print(f"{'speed-up -j2 over -j1':<44} {sc['speedup_j2_over_j1']:>14.2f}")
+    out = Path(args.output)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(res, indent=2))
+    print(f"wrote {out}")
+
+
+if __name__ == "__main__":
+    main()
