@@ -21,7 +21,7 @@ defaults:
   rub: {enabled: false}
   integration:
     steps_per_revolution: 256     # assumed: step refinement changes p-p by < 0.5 % (tests/test_solver.py)
-    rho_inf: 0.8                  # assumed: damps contact modes far above the response
+    rho_inf: 0.5                  # assumed: damps contact modes far above the response (algorithmic damping 1e-4 at 7x, 2e-3 at 20x)
     transient_revolutions: 40     # continuation from the previous speed inside a chunk
     record_revolutions: 48        # 16 common periods at speed ratio 1.5
   record_nodes: [5, 14]

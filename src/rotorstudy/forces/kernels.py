@@ -19,6 +19,7 @@ TWO_PI = 2.0 * math.pi
 
 @njit(cache=True)
 def _power(d, exponent):
+    """``d**exponent`` for ``d > 0``; the ball law (3/2) without ``pow``."""
     if exponent == 1.5:
         return d * math.sqrt(d)
     return math.pow(d, exponent)
@@ -139,6 +140,36 @@ def sommerfeld_integrals(eps, a, b):
 
 
 @njit(cache=True)
+def half_film_integrals(eps, crel, srel):
+    """``I_cc, I_cs, I_ss`` over the film half ``[rel - pi/2, rel + pi/2]``, no trig calls.
+
+    ``(crel, srel) = (cos rel, sin rel)``. The bounds' sines and cosines follow
+    from ``rel`` algebraically, and over a half of length pi the integral of
+    ``1/(1 - eps cos)`` is ``(2/sqrt(1-eps^2)) atan2(k, (k^2 - 1) sin(a)/2)`` with
+    ``k = sqrt((1+eps)/(1-eps))``: the half-angle tangent addition formula with
+    ``b - a = pi``, whose angle always lies in (0, pi). Same results as
+    :func:`sommerfeld_integrals` on that interval.
+    """
+    ca, sa = srel, -crel  # a = rel - pi/2
+    cb, sb = -srel, crel  # b = rel + pi/2
+    if eps < 0.05:
+        return _sommerfeld_series(eps, ca, sa, cb, sb, math.pi)
+    root = math.sqrt(1.0 - eps * eps)
+    ratio = math.sqrt((1.0 + eps) / (1.0 - eps))
+    s2 = root * root
+    wa = 1.0 - eps * ca
+    wb = 1.0 - eps * cb
+    g1 = 2.0 / root * math.atan2(ratio, eps / (1.0 - eps) * sa)
+    g2 = eps * (sb / wb - sa / wa) / s2 + g1 / s2
+    g3 = eps * (sb / (wb * wb) - sa / (wa * wa)) / (2.0 * s2) + 1.5 * g2 / s2 - 0.5 * g1 / s2
+    e2 = eps * eps
+    icc = (g3 - 2.0 * g2 + g1) / e2
+    ics = ((-0.5 / (wb * wb) + 1.0 / wb) - (-0.5 / (wa * wa) + 1.0 / wa)) / e2
+    iss = g3 - icc
+    return icc, ics, iss
+
+
+@njit(cache=True)
 def sfd_kernel(x, y, vx, vy, mu, radius, length, clearance):
     """Short-bearing pi-film squeeze-film force on the outer ring.
 
@@ -189,8 +220,7 @@ def sfd_kernel(x, y, vx, vy, mu, radius, length, clearance):
     # velocity direction relative to the eccentricity direction
     crel = cpsi * cphi + spsi * sphi
     srel = spsi * cphi - cpsi * sphi
-    rel = math.atan2(srel, crel)
-    icc, ics, iss = sommerfeld_integrals(eps, rel - 0.5 * math.pi, rel + 0.5 * math.pi)
+    icc, ics, iss = half_film_integrals(eps, crel, srel)
     scale = mu * radius * length**3 / clearance**3
     # rotate the eccentric-frame matrix [[icc, ics], [ics, iss]] by phi
     c2 = cphi * cphi

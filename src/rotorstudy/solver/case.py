@@ -29,7 +29,7 @@ from ..yamlio import load_yaml
 
 INTEGRATION_DEFAULTS = {
     "steps_per_revolution": 256,
-    "rho_inf": 0.8,
+    "rho_inf": 0.5,
     "max_time_step": 5.0e-5,
     "transient_revolutions": 100,
     "record_revolutions": 64,

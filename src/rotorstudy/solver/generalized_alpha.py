@@ -121,10 +121,9 @@ def _residual(r, r_hat, rd_hat, cv, r_lin, S, t1, kinds, params, omegas, g, kmat
         rd[i] = rd_hat[i] + cv * (r[i] - r_hat[i])
     eps = link_forces(r, rd, t1, kinds, params, omegas, g, kmat, dmat)
     norm = 0.0
+    sg = S @ g
     for i in range(m2):
-        acc = r[i] - r_lin[i]
-        for j in range(m2):
-            acc -= S[i, j] * g[j]
+        acc = r[i] - r_lin[i] - sg[i]
         res[i] = acc
         if not abs(acc) <= norm:
             norm = abs(acc) if np.isfinite(acc) else np.inf
@@ -348,11 +347,10 @@ def generalized_alpha_run(
         if not converged:
             return 4, step, newton_total, eps_peak
 
-        # full state update: q1 = q_lin + P g1
+        # full state update: q1 = q_lin + P g1 (dense product through BLAS)
+        pg = P @ g
         for i in range(n):
-            acc = q_lin[i]
-            for j in range(m2):
-                acc += P[i, j] * g[j]
+            acc = q_lin[i] + pg[i]
             q[i] = acc
             a[i] = cq * (acc - q_hat[i])
             v[i] = v_hat[i] + dt * gamma * a[i]
