@@ -34,6 +34,10 @@ sweep:
   chunk_size: 16                  # speeds per job
   first_transient_revolutions: 150  # at a chunk's first speed, from the static equilibrium
   direction: up                   # up, down or both (run-up and run-down branches)
+  # regime labels (rotorstudy.analysis.regimes): period-n if the Poincare set (once per common
+  # period) repeats within rel_tol x peak-to-peak; else chaotic if the 0-1 test K >= k_chaos
+  # (y sampled samples_per_revolution times per revolution); else quasi-periodic
+  classification: {rel_tol: 0.02, floor_rel: 1.0e-3, k_chaos: 0.8, samples_per_revolution: 4}
 
 # Bifurcation studies: each gathers to results/sweeps/<study>.nc and draws its figures
 studies:

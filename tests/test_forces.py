@@ -226,3 +226,12 @@ def test_rub_stiffness_matches_finite_difference():
 def test_bad_input_gets_a_clear_error(fn, args, kw, key):
     with pytest.raises(ForceInputError, match=rf"{key}.*allowed"):
         fn(*args, **kw)
+
+
+def test_sfd_tiny_offset_does_not_underflow():
+    """A centred ring 1e-161 m off-centre: the unit vectors must not be spoiled by x*x underflowing."""
+    x = 1e-161
+    f = np.array(sfd_force(x, 0.0, 0.0, 0.125, **SFD))
+    c = SFD["clearance"]
+    expected = -SFD["mu"] * SFD["radius"] * SFD["length"] ** 3 / c**3 * math.pi / 2 * 0.125
+    assert f[1] == pytest.approx(expected, rel=1e-12)

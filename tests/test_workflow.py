@@ -36,6 +36,7 @@ def tiny_run(tmp_path_factory):
 def test_tiny_study_end_to_end(tiny_run):
     res = tiny_run / "results"
     for f in ["tables/table3.csv", "tables/table6.csv", "tables/table7.csv", "figures/fig07_modes.png",
+              "tables/regimes_fig16a.csv", "tables/regimes_vs_paper.md",
               "figures/fig08.png", "figures/fig09.png", "figures/fig10a.png", "figures/fig11a.png",
               "figures/fig16a.png", "figures/fig12a.png", "figures/fig13a.png", "sweeps/norub.nc", "sweeps/rub.nc"]:
         assert (res / f).stat().st_size > 0, f
@@ -44,6 +45,8 @@ def test_tiny_study_end_to_end(tiny_run):
     assert ds["peak_to_peak"].attrs["units"] == "m"
     assert "rotorstudy_version" in ds.attrs and "case_yaml" in ds.attrs
     assert (res / "logs" / "sweep_chunk" / "rub" / "up_chunk0.log").exists()
+    assert ds["regime_code"].attrs["flag_meanings"].split()[0] == "period-1"
+    assert set(ds["regime_code"].values.ravel()) <= set(range(11))
 
 
 def test_second_run_has_nothing_to_do(tiny_run):

@@ -103,30 +103,48 @@ def vc_spectra_figure(ds, nodes, rotor: str, engine_path, fig_name: str):
     return fig
 
 
+REGIME_COLOURS = {"period-1": "k", "period-2": "tab:blue", "period-3": "tab:cyan", "period-4": "tab:green",
+                  "period-5": "tab:olive", "period-6": "tab:olive", "period-7": "tab:olive", "period-8": "tab:olive",
+                  "quasi-periodic": "tab:orange", "chaotic": "tab:red", "diverged": "m"}
+
+
 def bifurcation_figure(ds, node: int, spool: str, fig_name: str, description: str, section: str = "common"):
-    """Poincare displacement against the rotor's own speed, one colour per sweep branch."""
+    """Poincare displacement against the rotor's own speed, coloured by the measured regime.
+
+    With run-up and run-down branches, the run-down points are drawn hollow.
+    """
+    from .analysis.regimes import REGIMES
+
     plt = _plt()
     var = "poincare_common" if section == "common" and "poincare_common" in ds else f"poincare_{spool}"
-    fig, ax = plt.subplots(figsize=(9, 5))
-    colours = {"up": "k", "down": "tab:orange"}
+    fig, ax = plt.subplots(figsize=(9.5, 5.2))
+    seen = set()
     for b in ds["branch"].values:
         p = ds[var].sel(branch=b, node=node, direction="y").values * 1e6  # (rpm, sample)
         speed = ds[f"rpm_{spool}"].sel(branch=b).values
-        s = np.broadcast_to(speed[:, None], p.shape)
-        ok = np.isfinite(p)
-        ax.plot(s[ok], p[ok], ",", color=colours.get(str(b), "k"), alpha=0.8, markersize=1)
-        ax.plot([], [], ".", color=colours.get(str(b), "k"), label=f"run-{b}")
-        if "diverged" in ds:
-            bad = ds["diverged"].sel(branch=b).values.astype(bool)
-            if bad.any():
-                ax.plot(speed[bad], np.zeros(bad.sum()), "rx", ms=6, label="diverged (see dataset attrs)")
+        codes = ds["regime_code"].sel(branch=b, node=node).values if "regime_code" in ds else np.zeros(len(speed), int)
+        for i in range(len(speed)):
+            label = REGIMES[int(codes[i])] if "regime_code" in ds else "period-1"
+            pts = p[i][np.isfinite(p[i])]
+            col = REGIME_COLOURS.get(label, "k")
+            hollow = str(b) == "down"
+            ax.plot(np.full(len(pts), speed[i]), pts, "o", ms=1.6, mfc="none" if hollow else col, mec=col, mew=0.5,
+                    label=None if label in seen else label)
+            if label == "diverged":
+                ax.plot([speed[i]], [np.nanmean(p) if np.isfinite(p).any() else 0.0], "mx", ms=6)
+            seen.add(label)
     ax.set_xlabel(f"{spool} speed (rpm)")
     ax.set_ylabel(f"node {node} y at the Poincare section (um)")
     what = "common period" if var == "poincare_common" else f"revolution of {spool}"
-    ax.set_title(f"{fig_name}: {spool}, node {node} ({description})\nsection once per {what}", fontsize=10)
+    branches = " (filled: run-up, hollow: run-down)" if len(ds["branch"]) > 1 else ""
+    ax.set_title(f"{fig_name}: {spool}, node {node} ({description})\nsection once per {what}; "
+                 f"colour: measured regime{branches}", fontsize=9.5)
     ax.grid(alpha=0.3)
-    if len(ds["branch"]) > 1 or ("diverged" in ds and bool(ds["diverged"].any())):
-        ax.legend(fontsize=8)
+    order = [r for r in REGIMES if r in seen]
+    handles, labels = ax.get_legend_handles_labels()
+    by = dict(zip(labels, handles))
+    ax.legend([by[r] for r in order if r in by], [r for r in order if r in by], fontsize=7, markerscale=3,
+              loc="best", ncol=2)
     fig.tight_layout()
     return fig
 

@@ -14,7 +14,8 @@ import numpy as np
 import xarray as xr
 
 from . import __version__
-from .analysis.signals import peak_to_peak, poincare_section
+from .analysis.regimes import REGIMES, classify, incommensurate_peaks, poincare_period, zero_one_test
+from .analysis.signals import amplitude_spectrum, peak_to_peak, poincare_section
 from .engine.modal import RPM, spool_speeds
 from .engine.model import load_engine, validate_against_schema
 from .solver import (SimulationError, build_system, case_from_dict, restart_state, run_operating_point,
@@ -100,7 +101,28 @@ def common_period_revolutions(speed_ratio: float | None, max_den: int = 12) -> i
     return frac.numerator
 
 
-def sweep_chunk(case_doc: dict, rpms, first_transient: float, name: str, n_samples: int | None = None) -> xr.Dataset:
+REGIME_DEFAULTS = {"rel_tol": 0.02, "floor_rel": 1e-3, "k_chaos": 0.8, "samples_per_revolution": 4}
+
+
+def regime_indicators(t, q, section, f0, steps_per_revolution, settings) -> dict:
+    """Regime indicators of one node at one speed (see :mod:`rotorstudy.analysis.regimes`).
+
+    ``q`` is the node's (x, y) history (m), ``section`` its Poincare points
+    once per common period (NaN-padded), ``f0`` the common forcing frequency (Hz).
+    """
+    scale = float(np.max(np.ptp(q, axis=0)))
+    period, spread = poincare_period(section, scale, settings["rel_tol"])
+    f, amp = amplitude_spectrum(t, q[:, 1])
+    peaks = incommensurate_peaks(f, amp, f0, settings["floor_rel"])
+    stride = max(1, steps_per_revolution // int(settings["samples_per_revolution"]))
+    k01 = zero_one_test(q[::stride, 1])
+    label = classify(period, k01, k_chaos=settings["k_chaos"])
+    return {"poincare_period": period, "poincare_spread": spread, "incommensurate_peaks": peaks,
+            "zero_one_K": k01, "regime_code": REGIMES.index(label)}
+
+
+def sweep_chunk(case_doc: dict, rpms, first_transient: float, name: str, n_samples: int | None = None,
+                classification: dict | None = None) -> xr.Dataset:
     """Run a chunk of speeds with continuation; return its sweep dataset.
 
     Each speed starts from the previous speed's final state (the first from
@@ -121,6 +143,14 @@ def sweep_chunk(case_doc: dict, rpms, first_transient: float, name: str, n_sampl
     mean = np.zeros((len(rpms), len(nodes), 2))
     newton = np.zeros(len(rpms))
     eps_peak = np.zeros(len(rpms))
+    settings = dict(REGIME_DEFAULTS, **(classification or {}))
+    indicators = {
+        "poincare_period": np.zeros((len(rpms), len(nodes)), dtype=np.int32),
+        "poincare_spread": np.full((len(rpms), len(nodes)), np.nan),
+        "incommensurate_peaks": np.zeros((len(rpms), len(nodes)), dtype=np.int32),
+        "zero_one_K": np.full((len(rpms), len(nodes)), np.nan),
+        "regime_code": np.full((len(rpms), len(nodes)), REGIMES.index("diverged"), dtype=np.int32),
+    }
     diverged = np.zeros(len(rpms), dtype=bool)
     messages = []
     state = None
@@ -156,6 +186,12 @@ def sweep_chunk(case_doc: dict, rpms, first_transient: float, name: str, n_sampl
             _, xs, _ = poincare_section(rec.t, flat_q, flat_v, om)
             k = min(len(xs), n_max)
             out[f"poincare_{label}"][i, :k] = xs[:k].reshape(k, len(nodes), 2)
+        section = out["poincare_common" if common is not None else f"poincare_{spools[0]}"][i]
+        f0 = system.speeds[spools[0]] / (2 * np.pi) / (common or 1)
+        for j in range(len(nodes)):
+            ind = regime_indicators(rec.t, q[:, j, :], section[:, j, :], f0, system.steps_per_revolution, settings)
+            for key, val in ind.items():
+                indicators[key][i, j] = val
     ds = xr.Dataset(coords={
         "rpm": ("rpm", np.asarray(rpms, float), {"units": "rpm", "long_name": "rotor1 (reference spool) speed"}),
         "sample": ("sample", np.arange(n_max), {"long_name": "Poincare section index"}),
@@ -168,6 +204,17 @@ def sweep_chunk(case_doc: dict, rpms, first_transient: float, name: str, n_sampl
                  {"units": "m", "long_name": f"Poincare section once per {'common period' if label == 'common' else 'revolution of ' + label}"})
     ds["peak_to_peak"] = (("rpm", "node", "direction"), pp, {"units": "m", "long_name": "steady peak-to-peak displacement"})
     ds["mean"] = (("rpm", "node", "direction"), mean, {"units": "m", "long_name": "steady mean displacement"})
+    attrs = {
+        "poincare_period": {"units": "1", "long_name": "period of the Poincare set in common periods (0: none up to 8)"},
+        "poincare_spread": {"units": "1", "long_name": "max |p[k+n] - p[k]| / peak-to-peak for that period"},
+        "incommensurate_peaks": {"units": "1", "long_name": "spectral peaks (y) not at multiples of f0/d, d <= 8"},
+        "zero_one_K": {"units": "1", "long_name": "0-1 test for chaos K (y, a few samples per revolution)"},
+        "regime_code": {"units": "1", "long_name": "motion regime", "flag_values": np.arange(len(REGIMES), dtype=np.int32),
+                        "flag_meanings": " ".join(REGIMES)},
+    }
+    for key, val in indicators.items():
+        ds[key] = (("rpm", "node"), val, attrs[key])
+    ds.attrs["classification"] = json.dumps(settings, sort_keys=True)
     ds["diverged"] = ("rpm", diverged, {"long_name": "the integration diverged at this speed (see attrs divergence_messages)"})
     ds["newton_per_step"] = ("rpm", newton, {"units": "1", "long_name": "Newton iterations per time step"})
     ds["sfd_eps_peak"] = ("rpm", eps_peak, {"units": "1", "long_name": "largest SFD eccentricity ratio"})

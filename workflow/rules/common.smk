@@ -40,6 +40,8 @@ def all_outputs():
     for study in config["studies"]:
         out.append(f"{RES}/sweeps/{study}.nc")
         out += study_figures(study)
+        out += [f"{RES}/tables/regimes_{fig}.csv" for fig in config["studies"][study]["figures"]]
+    out.append(f"{RES}/tables/regimes_vs_paper.md")
     for target, t in config["sfd"]["targets"].items():
         out.append(f"{RES}/tables/{t['table']}.csv")
         out += [f"{RES}/figures/{t['figure']}{step}.png" for step in config["sfd"]["steps"]]

@@ -12,6 +12,7 @@ rule sweep_chunk:
         case=lambda wc: case_dict(config, config["studies"][wc.study], ROOT),
         rpms=lambda wc: [float(r) for r in chunk_speeds(config, wc.branch, int(wc.chunk))],
         first_transient=config["sweep"]["first_transient_revolutions"],
+        classification=config["sweep"].get("classification", {}),
     resources:
         runtime=lambda wc: max(10, int(len(chunk_speeds(config, wc.branch, int(wc.chunk))) * 1.5)),
         mem_mb=1000,
@@ -56,3 +57,38 @@ rule bifurcation_figure:
         f"{RES}/benchmarks/snakemake/bifurcation_figure/{{fig}}.tsv"
     script:
         "../scripts/bifurcation_figure.py"
+
+
+rule regime_table:
+    input:
+        sweep=lambda wc: f"{RES}/sweeps/{figure_study(wc.fig)}.nc",
+        code=CODE,
+    output:
+        f"{RES}/tables/regimes_{{fig}}.csv",
+    wildcard_constraints:
+        fig="fig1[014567][a-d]",
+    params:
+        spec=lambda wc: config["studies"][figure_study(wc.fig)]["figures"][wc.fig],
+    log:
+        f"{RES}/logs/regime_table/{{fig}}.log",
+    benchmark:
+        f"{RES}/benchmarks/snakemake/regime_table/{{fig}}.tsv"
+    script:
+        "../scripts/regime_table.py"
+
+
+rule regimes_vs_paper:
+    input:
+        sweeps=[f"{RES}/sweeps/{study}.nc" for study in config["studies"]],
+        paper=str(ROOT / "config" / "paper_regimes.yaml"),
+        code=CODE,
+    output:
+        report(f"{RES}/tables/regimes_vs_paper.md", caption="../report/regimes.rst", category="Regimes"),
+    params:
+        studies=config["studies"],
+    log:
+        f"{RES}/logs/regimes_vs_paper.log",
+    benchmark:
+        f"{RES}/benchmarks/snakemake/regimes_vs_paper.tsv"
+    script:
+        "../scripts/regimes_vs_paper.py"

@@ -28,6 +28,14 @@ properties:
       chunk_size: {type: integer, minimum: 1, maximum: 1000}
       first_transient_revolutions: {type: number, minimum: 0}
       direction: {enum: [up, down, both]}
+      classification:
+        type: object
+        additionalProperties: false
+        properties:
+          rel_tol: {type: number, exclusiveMinimum: 0, maximum: 1}
+          floor_rel: {type: number, exclusiveMinimum: 0, maximum: 1}
+          k_chaos: {type: number, exclusiveMinimum: 0, maximum: 1}
+          samples_per_revolution: {type: integer, minimum: 1}
   studies:
     type: object
     minProperties: 1

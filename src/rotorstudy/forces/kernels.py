@@ -203,7 +203,7 @@ def sfd_kernel(x, y, vx, vy, mu, radius, length, clearance):
         model does not apply: all outputs but ``eps`` are NaN and the caller
         must stop (the integrator reports it with the case and speed).
     """
-    r = math.sqrt(x * x + y * y)
+    r = math.hypot(x, y)  # no underflow of x*x for tiny offsets
     eps = r / clearance
     if eps >= 1.0:
         nan = math.nan
@@ -212,7 +212,7 @@ def sfd_kernel(x, y, vx, vy, mu, radius, length, clearance):
         cphi, sphi = x / r, y / r
     else:
         cphi, sphi = 1.0, 0.0
-    v = math.sqrt(vx * vx + vy * vy)
+    v = math.hypot(vx, vy)
     if v > 0.0:
         cpsi, spsi = vx / v, vy / v
     else:  # no squeeze: take the half a forward whirl would press

@@ -37,10 +37,11 @@ def sfd_force_reference(x, y, vx, vy, mu, radius, length, clearance, epsabs=0.0,
     def comp(fn):
         # split at the two points where the squeeze velocity changes sign
         psi = np.arctan2(vy, vx)
-        pts = sorted(((psi - np.pi / 2) % (2 * np.pi), (psi + np.pi / 2) % (2 * np.pi)))
+        pts = sorted(p for p in ((psi - np.pi / 2) % (2 * np.pi), (psi + np.pi / 2) % (2 * np.pi))
+                     if 1e-9 < p < 2 * np.pi - 1e-9)
         val, _ = quad(
             lambda th: fn(th) * sfd_pressure_reference(th, x, y, vx, vy, mu, length, clearance),
-            0.0, 2 * np.pi, points=pts, limit=400, epsabs=epsabs, epsrel=epsrel,
+            0.0, 2 * np.pi, points=pts or None, limit=400, epsabs=epsabs, epsrel=epsrel,
         )
         return val
 
