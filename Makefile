@@ -6,7 +6,7 @@ PY := $(VENV)/bin/python
 SNAKEMAKE := $(VENV)/bin/snakemake
 JOBS ?= 2
 
-.PHONY: setup study test benchmark clean
+.PHONY: setup study test test-slurm benchmark clean
 
 setup: $(VENV)/.installed
 
@@ -21,6 +21,10 @@ study: setup
 
 test: setup
 	$(PY) -m pytest
+
+# opt-in: installs Debian's SLURM and munge, runs the tiny study on a one-node cluster (root needed)
+test-slurm: setup
+	PY=$(PY) bash tests/cluster/run_slurm.sh
 
 benchmark: setup
 	$(PY) benchmarks/run.py

@@ -1,6 +1,8 @@
 # Helpers shared by the rules: config validation, code dependency, output lists.
 import glob
 
+import numpy as np
+
 from rotorstudy.study import (branches, case_dict, chunk_ids, chunk_speeds, sfd_case_dict, sfd_target_rpm,
                               sfd_variants, validate_config)
 

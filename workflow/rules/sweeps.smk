@@ -14,7 +14,8 @@ rule sweep_chunk:
         first_transient=config["sweep"]["first_transient_revolutions"],
         classification=config["sweep"].get("classification", {}),
     resources:
-        runtime=lambda wc: max(10, int(len(chunk_speeds(config, wc.branch, int(wc.chunk))) * 1.5)),
+        # measured: about 0.6 s per speed on one core; ask for 12 s per speed, at least 10 min
+        runtime=lambda wc: max(10, int(np.ceil(0.2 * len(chunk_speeds(config, wc.branch, int(wc.chunk)))))),
         mem_mb=1000,
     log:
         f"{RES}/logs/sweep_chunk/{{study}}/{{branch}}_chunk{{chunk}}.log",

@@ -93,11 +93,12 @@ def incommensurate_peaks(f: np.ndarray, amp: np.ndarray, f0: float, floor_rel: f
     return count
 
 
-def zero_one_test(phi: np.ndarray, n_c: int = 100, seed: int = 0) -> float:
+def zero_one_test(phi: np.ndarray, n_c: int = 32, seed: int = 0) -> float:
     """Gottwald-Melbourne 0-1 test for chaos, correlation method; returns the median K.
 
     ``phi`` is a scalar observable sampled at a coarse, non-resonant rate
     (e.g. a few samples per forcing period). K near 0: regular; near 1: chaotic.
+    ``n_c`` frequencies ``c`` are drawn in (pi/5, 4 pi/5); the lags run to N/10.
     """
     phi = np.asarray(phi, float)
     phi = phi[np.isfinite(phi)]
@@ -105,21 +106,17 @@ def zero_one_test(phi: np.ndarray, n_c: int = 100, seed: int = 0) -> float:
     if n < 40:
         return float("nan")
     phi = (phi - phi.mean()) / (phi.std() or 1.0)
-    rng = np.random.default_rng(seed)
-    ncut = n // 10
+    c = np.random.default_rng(seed).uniform(np.pi / 5, 4 * np.pi / 5, n_c)
     j = np.arange(1, n + 1)
-    ks = []
-    lags = np.arange(1, ncut + 1)
-    for c in rng.uniform(np.pi / 5, 4 * np.pi / 5, n_c):
-        p = np.cumsum(phi * np.cos(j * c))
-        q = np.cumsum(phi * np.sin(j * c))
-        m = np.array([np.mean((p[k:] - p[:-k]) ** 2 + (q[k:] - q[:-k]) ** 2) for k in lags])
-        d = m - phi.mean() ** 2 * (1 - np.cos(lags * c)) / (1 - np.cos(c))
-        if np.std(d) == 0:
-            ks.append(0.0)
-            continue
-        ks.append(np.corrcoef(lags, d)[0, 1])
-    return float(np.median(ks))
+    z = np.cumsum(phi[None, :] * np.exp(1j * c[:, None] * j[None, :]), axis=1)  # p + i q, (n_c, n)
+    lags = np.arange(1, n // 10 + 1)
+    m = np.stack([np.mean(np.abs(z[:, k:] - z[:, :-k]) ** 2, axis=1) for k in lags], axis=1)  # (n_c, lags)
+    d = m - phi.mean() ** 2 * (1 - np.cos(lags[None, :] * c[:, None])) / (1 - np.cos(c[:, None]))
+    dc = d - d.mean(axis=1, keepdims=True)
+    lc = lags - lags.mean()
+    denom = np.sqrt(np.sum(dc**2, axis=1) * np.sum(lc**2))
+    k = np.where(denom > 0, dc @ lc / np.where(denom > 0, denom, 1.0), 0.0)
+    return float(np.median(k))
 
 
 def lyapunov_map(step, x0, n: int = 2000, d0: float = 1e-9, discard: int = 200) -> float:

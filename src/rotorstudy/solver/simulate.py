@@ -119,3 +119,37 @@ def run_operating_point(system: System, state: State | None = None, transient_re
     rec_q, rec_v, newton, eps_peak = advance(system, state, n_rec, dofs)
     t = t_start + system.dt * np.arange(1, n_rec + 1)
     return Record(t=t, dofs=dofs, q=rec_q, v=rec_v, newton_per_step=newton, eps_peak=eps_peak), state
+
+
+def largest_lyapunov(system: System, state: State, revolutions: int, d0: float = 1e-9) -> float:
+    """Largest Lyapunov exponent (1/s) of the model at this speed, from two nearby trajectories.
+
+    The second trajectory starts ``d0`` (m, in the displacement-velocity norm
+    with velocities scaled by the reference spool's period) away in a random
+    direction and is renormalised to ``d0`` after every revolution of the
+    reference spool. ``state`` should be on the attractor (after a transient);
+    it is advanced in place.
+    """
+    rng = np.random.default_rng(7)
+    period = system.steps_per_revolution * system.dt
+    w_v = period / (2 * np.pi)  # velocity weight: m/s -> m
+
+    def dist(a: State, b: State) -> float:
+        return float(np.sqrt(np.sum((a.q - b.q) ** 2) + np.sum((w_v * (a.v - b.v)) ** 2)))
+
+    dq = rng.normal(size=state.q.shape)
+    dv = rng.normal(size=state.v.shape) / w_v
+    scale = d0 / np.sqrt(np.sum(dq**2) + np.sum((w_v * dv) ** 2))
+    other = State(state.t, state.q + scale * dq, state.v + scale * dv, state.a.copy())
+    other.a = system.acceleration(other.q, other.v, other.t)
+    total = 0.0
+    for _ in range(revolutions):
+        advance(system, state, system.steps_per_revolution)
+        advance(system, other, system.steps_per_revolution)
+        d = dist(state, other)
+        total += np.log(d / d0)
+        f = d0 / d
+        other.q = state.q + f * (other.q - state.q)
+        other.v = state.v + f * (other.v - state.v)
+        other.a = system.acceleration(other.q, other.v, other.t)
+    return total / (revolutions * period)
