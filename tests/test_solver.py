@@ -18,6 +18,7 @@ from rotorstudy.yamlio import load_yaml
 from conftest import ENGINE
 
 DATA = Path(__file__).parent / "data"
+STEPS = int(__import__("os").environ.get("ROTORSTUDY_TEST_STEPS", "256"))  # the study default (config.yaml)
 PAPER = dict(engine=str(ENGINE), speed_ratio=1.5, supports=dict(sfds=["sfd2", "sfd3", "sfd4", "sfd6"]),
              unbalance=[dict(node=5, value=1e-5), dict(node=14, value=2e-5)], record_nodes=[5, 14])
 
@@ -114,7 +115,7 @@ def test_matches_independent_stiff_solver(paper_system_short):
 def test_step_refinement_peak_to_peak(rpm, rub):
     """Halving dt changes the steady peak-to-peak amplitude of nodes 5 and 14 by less than 0.5 %."""
     pp = []
-    for steps in (256, 512):
+    for steps in (STEPS, 2 * STEPS):
         case = case_from_dict(dict(PAPER, rub=dict(enabled=rub),
                                    integration=dict(steps_per_revolution=steps, transient_revolutions=120,
                                                     record_revolutions=48)))

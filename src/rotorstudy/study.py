@@ -154,8 +154,9 @@ def sweep_chunk(case_doc: dict, rpms, first_transient: float, name: str, n_sampl
     diverged = np.zeros(len(rpms), dtype=bool)
     messages = []
     state = None
+    system = None
     for i, rpm in enumerate(rpms):
-        system = build_system(case, float(rpm), engine=engine)
+        system = build_system(case, float(rpm), engine=engine, like=system)
         if state is None:
             state = start_state(system)
             transient = first_transient

@@ -18,12 +18,7 @@ def hermite_sample(t: np.ndarray, x: np.ndarray, v: np.ndarray, ts: np.ndarray) 
     ``t`` must be uniformly spaced. ``x`` and ``v`` may be 2-D (time first).
     Exact (to round-off) where ``ts`` falls on a sample.
     """
-    dt = t[1] - t[0]
-    pos = (ts - t[0]) / dt
-    i = np.clip(np.floor(pos + 1e-9).astype(int), 0, len(t) - 2)
-    s = np.clip(pos - i, 0.0, 1.0)
-    if x.ndim > 1:
-        s = s[:, None]
+    dt, i, s = _hermite_interval(t, ts, x.ndim)
     h00 = 2 * s**3 - 3 * s**2 + 1
     h10 = s**3 - 2 * s**2 + s
     h01 = -2 * s**3 + 3 * s**2
@@ -45,13 +40,18 @@ def poincare_section(t: np.ndarray, x: np.ndarray, v: np.ndarray, omega: float, 
     return ts, hermite_sample(t, x, v, ts), _hermite_derivative(t, x, v, ts)
 
 
-def _hermite_derivative(t, x, v, ts):
+def _hermite_interval(t, ts, ndim):
+    """Step, left sample index and local coordinate in [0, 1] of each time ``ts``."""
     dt = t[1] - t[0]
     pos = (ts - t[0]) / dt
     i = np.clip(np.floor(pos + 1e-9).astype(int), 0, len(t) - 2)
     s = np.clip(pos - i, 0.0, 1.0)
-    if x.ndim > 1:
-        s = s[:, None]
+    return dt, i, (s[:, None] if ndim > 1 else s)
+
+
+def _hermite_derivative(t, x, v, ts):
+    """Derivative of the cubic Hermite interpolant of :func:`hermite_sample`."""
+    dt, i, s = _hermite_interval(t, ts, x.ndim)
     d00 = (6 * s**2 - 6 * s) / dt
     d10 = 3 * s**2 - 4 * s + 1
     d01 = (-6 * s**2 + 6 * s) / dt

@@ -113,6 +113,27 @@ def _sommerfeld_series(eps, ca, sa, cb, sb, length):
 
 
 @njit(cache=True)
+def _integrals_from_g1(eps, ca, sa, cb, sb, g1):
+    """``I_cc, I_cs, I_ss`` over ``[a, b]`` from ``G1 = int 1/(1 - eps cos)`` (eps >= 0.05).
+
+    ``G2`` and ``G3`` follow by the reduction formula for
+    ``int (1 - eps cos)^-(n+1)``; then ``cos^2 = ((1 - w)/eps)^2`` with
+    ``w = 1 - eps cos`` gives ``I_cc = (G3 - 2 G2 + G1)/eps^2``, ``I_ss = G3 - I_cc``,
+    and ``I_cs`` has the antiderivative ``(1/w - 1/(2 w^2))/eps^2``.
+    """
+    s2 = 1.0 - eps * eps
+    wa = 1.0 - eps * ca
+    wb = 1.0 - eps * cb
+    g2 = eps * (sb / wb - sa / wa) / s2 + g1 / s2
+    g3 = eps * (sb / (wb * wb) - sa / (wa * wa)) / (2.0 * s2) + 1.5 * g2 / s2 - 0.5 * g1 / s2
+    e2 = eps * eps
+    icc = (g3 - 2.0 * g2 + g1) / e2
+    ics = ((-0.5 / (wb * wb) + 1.0 / wb) - (-0.5 / (wa * wa) + 1.0 / wa)) / e2
+    iss = g3 - icc
+    return icc, ics, iss
+
+
+@njit(cache=True)
 def sommerfeld_integrals(eps, a, b):
     """Closed-form ``int_a^b (cos^2, sin cos, sin^2) / (1 - eps cos)^3``.
 
@@ -126,17 +147,8 @@ def sommerfeld_integrals(eps, a, b):
         return _sommerfeld_series(eps, ca, sa, cb, sb, length)
     root = math.sqrt(1.0 - eps * eps)
     ratio = math.sqrt((1.0 + eps) / (1.0 - eps))
-    s2 = root * root
-    wa = 1.0 - eps * ca
-    wb = 1.0 - eps * cb
     g1 = _g1_antiderivative(b, eps, root, ratio) - _g1_antiderivative(a, eps, root, ratio)
-    g2 = eps * (sb / wb - sa / wa) / s2 + g1 / s2
-    g3 = eps * (sb / (wb * wb) - sa / (wa * wa)) / (2.0 * s2) + 1.5 * g2 / s2 - 0.5 * g1 / s2
-    e2 = eps * eps
-    icc = (g3 - 2.0 * g2 + g1) / e2
-    ics = ((-0.5 / (wb * wb) + 1.0 / wb) - (-0.5 / (wa * wa) + 1.0 / wa)) / e2
-    iss = g3 - icc
-    return icc, ics, iss
+    return _integrals_from_g1(eps, ca, sa, cb, sb, g1)
 
 
 @njit(cache=True)
@@ -156,17 +168,8 @@ def half_film_integrals(eps, crel, srel):
         return _sommerfeld_series(eps, ca, sa, cb, sb, math.pi)
     root = math.sqrt(1.0 - eps * eps)
     ratio = math.sqrt((1.0 + eps) / (1.0 - eps))
-    s2 = root * root
-    wa = 1.0 - eps * ca
-    wb = 1.0 - eps * cb
     g1 = 2.0 / root * math.atan2(ratio, eps / (1.0 - eps) * sa)
-    g2 = eps * (sb / wb - sa / wa) / s2 + g1 / s2
-    g3 = eps * (sb / (wb * wb) - sa / (wa * wa)) / (2.0 * s2) + 1.5 * g2 / s2 - 0.5 * g1 / s2
-    e2 = eps * eps
-    icc = (g3 - 2.0 * g2 + g1) / e2
-    ics = ((-0.5 / (wb * wb) + 1.0 / wb) - (-0.5 / (wa * wa) + 1.0 / wa)) / e2
-    iss = g3 - icc
-    return icc, ics, iss
+    return _integrals_from_g1(eps, ca, sa, cb, sb, g1)
 
 
 @njit(cache=True)

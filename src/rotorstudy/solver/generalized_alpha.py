@@ -145,6 +145,14 @@ def effective_matrix(K, Ct, M, dt, rho_inf):
     return K + gamma / (beta * dt) * Ct + (1.0 - am) / ((1.0 - af) * beta * dt * dt) * M
 
 
+def history_operator(K, Ct, M, rho_inf):
+    """``[M, Ct, -alpha_f K] / (1 - alpha_f)``: the step's right-hand side from ``[u; w; q0]``."""
+    import scipy.sparse as sp
+
+    am, af, gamma, beta = alpha_parameters(rho_inf)
+    return sp.hstack([sp.csr_matrix(M), sp.csr_matrix(Ct), sp.csr_matrix(-af * K)]).tocsr() / (1.0 - af)
+
+
 @njit(cache=True)
 def _add_loads(rhs, coef, t, f_const, exc_dofs, exc_amp, exc_omega, exc_phase):
     """``rhs += coef * f(t)``: constant load plus the harmonic (unbalance) loads."""
@@ -170,7 +178,7 @@ def _add_link_loads(rhs, coef, g, dof_a, dof_b):
 @njit(cache=True)
 def generalized_alpha_run(
     q, v, a, t0, dt, n_steps, rho_inf,
-    m_ptr, m_idx, m_val, c_ptr, c_idx, c_val, k_ptr, k_idx, k_val, a_inv,
+    h_ptr, h_idx, h_val, a_inv,
     f_const, exc_dofs, exc_amp, exc_omega, exc_phase,
     dof_a, dof_b, P, S, kinds, params, omegas,
     rec_dofs, rec_every, rec_q, rec_v,
@@ -186,8 +194,9 @@ def generalized_alpha_run(
         Time step, s.
     rho_inf : float
         Spectral radius at infinite frequency, 0..1 (1: trapezoidal rule).
-    m_*, c_*, k_* : arrays
-        CSR form of ``M``, ``Ct`` and ``K``.
+    h_ptr, h_idx, h_val : arrays
+        CSR form of the history operator ``H = [M, Ct, -alpha_f K] / (1 - alpha_f)``
+        (n, 3n), applied to ``[u; w; q0]`` (:func:`history_operator`).
     a_inv : ndarray (n, n)
         Inverse of the effective matrix ``A`` (:func:`effective_matrix`).
     f_const : ndarray (n,)
@@ -231,11 +240,7 @@ def generalized_alpha_run(
     inv1f = 1.0 / (1.0 - af)
     q_hat = np.empty(n)
     v_hat = np.empty(n)
-    u = np.empty(n)
-    w = np.empty(n)
-    mu_ = np.empty(n)
-    cw = np.empty(n)
-    kq = np.empty(n)
+    uwq = np.empty(3 * n)
     rhs = np.empty(n)
     q_lin = np.empty(n)
     r_hat = np.empty(m2)
@@ -267,17 +272,14 @@ def generalized_alpha_run(
         for i in range(n):
             q_hat[i] = q[i] + dt * v[i] + dt * dt * (0.5 - beta) * a[i]
             v_hat[i] = v[i] + dt * (1.0 - gamma) * a[i]
-            u[i] = (1.0 - am) * cq * q_hat[i] - am * a[i]
-            w[i] = (1.0 - af) * (cv * q_hat[i] - v_hat[i]) - af * v[i]
-        _csr_matvec(m_ptr, m_idx, m_val, u, mu_)
-        _csr_matvec(c_ptr, c_idx, c_val, w, cw)
-        _csr_matvec(k_ptr, k_idx, k_val, q, kq)
-        for i in range(n):
-            rhs[i] = inv1f * (mu_[i] + cw[i] - af * kq[i])
+            uwq[i] = (1.0 - am) * cq * q_hat[i] - am * a[i]
+            uwq[n + i] = (1.0 - af) * (cv * q_hat[i] - v_hat[i]) - af * v[i]
+            uwq[2 * n + i] = q[i]
+        _csr_matvec(h_ptr, h_idx, h_val, uwq, rhs)
         _add_loads(rhs, af * inv1f, t_0, f_const, exc_dofs, exc_amp, exc_omega, exc_phase)
         _add_link_loads(rhs, af * inv1f, g, dof_a, dof_b)
         _add_loads(rhs, 1.0, t1, f_const, exc_dofs, exc_amp, exc_omega, exc_phase)
-        q_lin[:] = a_inv @ rhs
+        np.dot(a_inv, rhs, q_lin)
         _gather(q_lin, dof_a, dof_b, r_lin)
         _gather(q_hat, dof_a, dof_b, r_hat)
         _gather(v_hat, dof_a, dof_b, rd_hat)

@@ -70,8 +70,7 @@ def advance(system: System, state: State, n_steps: int, rec_dofs=None) -> tuple:
     rec_v = np.zeros((n_rec, len(rec_idx)))
     status, done, newton, eps_peak = generalized_alpha_run(
         state.q, state.v, state.a, state.t, system.dt, int(n_steps), sa["rho_inf"],
-        sa["m_ptr"], sa["m_idx"], sa["m_val"], sa["c_ptr"], sa["c_idx"], sa["c_val"],
-        sa["k_ptr"], sa["k_idx"], sa["k_val"], sa["a_inv"],
+        sa["h_ptr"], sa["h_idx"], sa["h_val"], sa["a_inv"],
         system.assembly.f_gravity, system.exc_dofs, system.exc_amp, system.exc_omega, system.exc_phase,
         system.links.dof_a, system.links.dof_b, sa["P"], sa["S"],
         system.links.kinds, system.links.params, system.omegas,
@@ -128,8 +127,20 @@ def largest_lyapunov(system: System, state: State, revolutions: int, d0: float =
     with velocities scaled by the reference spool's period) away in a random
     direction and is renormalised to ``d0`` after every revolution of the
     reference spool. ``state`` should be on the attractor (after a transient);
-    it is advanced in place.
+    it is advanced in place. The Newton tolerance is tightened to ``d0 / 1e4``
+    for the run: otherwise the solver's own convergence error, different on
+    the two trajectories, would grow the separation by itself.
     """
+    integ = system.case.integration
+    saved_tol = integ["newton_tol"]
+    integ["newton_tol"] = min(saved_tol, d0 * 1e-4)
+    try:
+        return _largest_lyapunov(system, state, revolutions, d0)
+    finally:
+        integ["newton_tol"] = saved_tol
+
+
+def _largest_lyapunov(system: System, state: State, revolutions: int, d0: float) -> float:
     rng = np.random.default_rng(7)
     period = system.steps_per_revolution * system.dt
     w_v = period / (2 * np.pi)  # velocity weight: m/s -> m
@@ -141,7 +152,9 @@ def largest_lyapunov(system: System, state: State, revolutions: int, d0: float =
     dv = rng.normal(size=state.v.shape) / w_v
     scale = d0 / np.sqrt(np.sum(dq**2) + np.sum((w_v * dv) ** 2))
     other = State(state.t, state.q + scale * dq, state.v + scale * dv, state.a.copy())
-    other.a = system.acceleration(other.q, other.v, other.t)
+    # the integrator's accelerations are its own (generalized-alpha satisfies the equation of
+    # motion at intermediate instants), so only the difference comes from the equation of motion
+    other.a = state.a + system.acceleration(other.q, other.v, other.t) - system.acceleration(state.q, state.v, state.t)
     total = 0.0
     for _ in range(revolutions):
         advance(system, state, system.steps_per_revolution)
@@ -151,5 +164,5 @@ def largest_lyapunov(system: System, state: State, revolutions: int, d0: float =
         f = d0 / d
         other.q = state.q + f * (other.q - state.q)
         other.v = state.v + f * (other.v - state.v)
-        other.a = system.acceleration(other.q, other.v, other.t)
+        other.a = state.a + f * (other.a - state.a)
     return total / (revolutions * period)

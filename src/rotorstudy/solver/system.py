@@ -10,14 +10,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.sparse as sp
 
 from ..engine.assembly import Assembly, assemble
 from ..engine.modal import RPM, spool_speeds
 from ..engine.model import Engine, load_engine
 from ..forces.links import BEARING, N_PARAMS, RUB, SFD, link_forces
 from .case import Case, CaseError
-from .generalized_alpha import effective_matrix
+from .generalized_alpha import effective_matrix, history_operator
 
 
 class SimulationError(RuntimeError):
@@ -140,7 +139,7 @@ def _link_table(engine: Engine, assembly: Assembly, case: Case) -> LinkTable:
     )
 
 
-def build_system(case: Case, rpm: float, engine: Engine | None = None) -> System:
+def build_system(case: Case, rpm: float, engine: Engine | None = None, like: System | None = None) -> System:
     """Assemble the case's engine and set up the integration at ``rpm`` (reference spool).
 
     Parameters
@@ -150,6 +149,9 @@ def build_system(case: Case, rpm: float, engine: Engine | None = None) -> System
         Reference spool speed, rpm (> 0).
     engine : Engine, optional
         Already loaded engine with the case's overrides (saves re-reading).
+    like : System, optional
+        The same case at another speed: its rub reference positions (static,
+        so independent of speed) are reused instead of solved again.
     """
     if not rpm > 0:
         raise CaseError(f"{case.source_path}: speed: {rpm!r} rpm; allowed: > 0")
@@ -190,7 +192,11 @@ def build_system(case: Case, rpm: float, engine: Engine | None = None) -> System
         exc_amp=np.array(exc_amp, dtype=float), exc_omega=np.array(exc_omega, dtype=float),
         exc_phase=np.array(exc_phase, dtype=float),
     )
-    centre_rubs_on_static_position(system)
+    if like is not None and like.links.names == links.names:
+        rubs = links.kinds == RUB
+        links.params[rubs, 8:10] = like.links.params[rubs, 8:10]
+    else:
+        centre_rubs_on_static_position(system)
     set_time_step(system, steps_per_revolution(case, rpm))
     return system
 
@@ -216,13 +222,10 @@ def set_time_step(system: System, steps_per_revolution: int) -> None:
     rho_inf = float(system.case.integration["rho_inf"])
     a_inv = np.linalg.inv(effective_matrix(a.K, system.Ct, a.M, dt, rho_inf))
     P = a_inv @ system.B
-    csr = {name: sp.csr_matrix(mat) for name, mat in (("m", a.M), ("c", system.Ct), ("k", a.K))}
+    h = history_operator(a.K, system.Ct, a.M, rho_inf)
     arrays = dict(a_inv=np.ascontiguousarray(a_inv), P=np.ascontiguousarray(P),
-                  S=np.ascontiguousarray(system.B.T @ P), rho_inf=rho_inf)
-    for name, mat in csr.items():
-        arrays[f"{name}_ptr"] = mat.indptr.astype(np.int64)
-        arrays[f"{name}_idx"] = mat.indices.astype(np.int64)
-        arrays[f"{name}_val"] = mat.data
+                  S=np.ascontiguousarray(system.B.T @ P), rho_inf=rho_inf,
+                  h_ptr=h.indptr.astype(np.int64), h_idx=h.indices.astype(np.int64), h_val=h.data)
     system.dt = dt
     system.steps_per_revolution = steps_per_revolution
     system.step_arrays = arrays
