@@ -10,7 +10,7 @@ import numpy as np
 import xarray as xr
 
 from . import __version__
-from .analysis.signals import amplitude_spectrum, peak_to_peak, poincare_section
+from .analysis.signals import amplitude_spectrum, common_period_revolutions, peak_to_peak, poincare_section
 
 
 def provenance(system, extra: dict | None = None) -> dict:
@@ -59,12 +59,17 @@ def operating_point_dataset(system, record) -> xr.Dataset:
     ds = ds.assign_coords(frequency=("frequency", f, {"units": "Hz", "long_name": "frequency"}))
     ds["spectrum"] = (("frequency", "node", "direction"), amp.reshape(len(f), len(nodes), 2),
                       {"units": "m", "long_name": "amplitude spectrum (Hann window, coherent gain removed)"})
-    for spool, om in system.speeds.items():
+    sections = dict(system.speeds)
+    common = common_period_revolutions(system.case.speed_ratio)
+    if common is not None:
+        sections["common"] = system.speeds[next(iter(system.speeds))] / common
+    for spool, om in sections.items():
         ts, xs, _ = poincare_section(t, q.reshape(len(t), -1), v.reshape(len(t), -1), om)
         dim = f"rev_{spool}"
         ds = ds.assign_coords({f"poincare_time_{spool}": (dim, ts, {"units": "s"})})
         ds[f"poincare_{spool}"] = ((dim, "node", "direction"), xs.reshape(len(ts), len(nodes), 2),
-                                   {"units": "m", "long_name": f"Poincare section once per revolution of {spool}"})
+                                   {"units": "m", "long_name": "Poincare section once per common period" if spool == "common"
+                                    else f"Poincare section once per revolution of {spool}"})
     ds.attrs.update(provenance(system, {
         "reference_rpm": system.rpm,
         "spool_rpm": json.dumps({s: om * 60 / (2 * np.pi) for s, om in system.speeds.items()}),

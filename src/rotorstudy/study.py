@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import copy
 import json
-from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
@@ -15,7 +14,7 @@ import xarray as xr
 
 from . import __version__
 from .analysis.regimes import REGIMES, classify, incommensurate_peaks, poincare_period, zero_one_test
-from .analysis.signals import amplitude_spectrum, peak_to_peak, poincare_section
+from .analysis.signals import amplitude_spectrum, common_period_revolutions, peak_to_peak, poincare_section
 from .engine.modal import RPM, spool_speeds
 from .engine.model import load_engine, validate_against_schema
 from .solver import (SimulationError, build_system, case_from_dict, restart_state, run_operating_point,
@@ -88,17 +87,6 @@ def chunk_speeds(config: dict, branch: str, chunk: int) -> np.ndarray:
         grid = grid[::-1]
     size = int(config["sweep"]["chunk_size"])
     return grid[chunk * size:(chunk + 1) * size]
-
-
-def common_period_revolutions(speed_ratio: float | None, max_den: int = 12) -> int | None:
-    """Revolutions of the reference spool in one common period of all spools, if rational."""
-    if speed_ratio is None:
-        return 1
-    frac = Fraction(speed_ratio).limit_denominator(max_den)
-    if abs(float(frac) - speed_ratio) > 1e-9:
-        return None
-    # omega1/omega2 = p/q: T_common = p T1 = q T2... T1/T2 = q/p, common = lcm -> p revolutions of rotor1
-    return frac.numerator
 
 
 REGIME_DEFAULTS = {"rel_tol": 0.02, "floor_rel": 1e-3, "k_chaos": 0.8, "samples_per_revolution": 4}
