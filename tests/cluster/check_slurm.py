@@ -36,7 +36,7 @@ bad.write_text(TINY.read_text().replace("case: {rub: {enabled: true, k_c: 1.0e9}
                                         "case: {rub: {enabled: true, k_c: 1.0e9}, sfd: {clearance: -1.0}}"))
 work = run_dir / "bad"
 work.mkdir()
-p = smk(work, "--keep-going", *slurm_args, config=bad)
+p = smk(work, "--keep-going", *slurm_args, "results/sweeps/norub.nc", "results/sweeps/rub.nc", config=bad)
 out = p.stdout + p.stderr
 assert p.returncode != 0
 assert "sweep_chunk" in out and "logs/sweep_chunk/rub" in out, out[-3000:]

@@ -15,6 +15,8 @@ cleanup() {
   for p in "${STARTED[@]}"; do kill "$p" 2>/dev/null || true; done
   sleep 1
   for p in "${STARTED[@]}"; do kill -9 "$p" 2>/dev/null || true; done
+  # put back the machine's own slurm.conf (srun inside jobs reads the default path)
+  if [ -f "$RUN/slurm.conf.saved" ]; then cp "$RUN/slurm.conf.saved" /etc/slurm/slurm.conf; else rm -f /etc/slurm/slurm.conf; fi
 }
 trap cleanup EXIT
 
@@ -36,7 +38,9 @@ STARTED+=("$(cat "$RUN/munge/munged.pid")")
 MEM=$(( $(awk '/MemTotal/ {print $2}' /proc/meminfo) / 1024 - 1024 ))
 sed -e "s|@HOST@|$HOST|g" -e "s|@RUN@|$RUN|g" -e "s|@MEM@|$MEM|g" "$ROOT/tests/cluster/slurm.conf.in" > "$RUN/slurm.conf"
 echo "AuthInfo=socket=$MUNGE_SOCKET" >> "$RUN/slurm.conf"
-export SLURM_CONF="$RUN/slurm.conf"
+[ -f /etc/slurm/slurm.conf ] && cp /etc/slurm/slurm.conf "$RUN/slurm.conf.saved"
+cp "$RUN/slurm.conf" /etc/slurm/slurm.conf   # srun inside the jobs looks here
+export SLURM_CONF=/etc/slurm/slurm.conf
 
 slurmctld -f "$SLURM_CONF" -L "$RUN/slurmctld.log"
 sleep 2; STARTED+=("$(cat "$RUN/slurmctld.pid")")
