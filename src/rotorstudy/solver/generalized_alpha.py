@@ -21,7 +21,7 @@ from step to step. One step reduces to
     A q1 = rhs(q0, v0, a0, g0, t0, t1) + B g1,
     A = K + gamma/(beta dt) Ct + (1-alpha_m)/((1-alpha_f) beta dt^2) M,
 
-so ``q1 = q_lin + P g1`` with ``q_lin = A^-1 rhs`` (three sparse products and
+so ``q1 = q_lin + P g1`` with ``q_lin = A^-1 rhs`` (one sparse product and
 one dense product with the pre-computed ``A^-1``) and ``P = A^-1 B``. Only
 the ``2 L`` link coordinates are unknown: ``r1 = B^T q_lin + S g(r1, rd1, t1)``
 with ``S = B^T P`` and ``rd1`` affine in ``r1``; a Newton iteration with line
