@@ -111,6 +111,16 @@ def _lu_solve(a, piv, b):
 
 
 @njit(cache=True)
+def _link_status(eps, residual_norm):
+    """``SFD_CONTACT`` if an SFD ring touched its housing, ``NONFINITE`` if the residual is not finite."""
+    if eps >= 1.0:
+        return SFD_CONTACT
+    if not np.isfinite(residual_norm):
+        return NONFINITE
+    return OK
+
+
+@njit(cache=True)
 def _residual(r, r_hat, rd_hat, cv, r_lin, S, t1, kinds, params, omegas, g, kmat, dmat, rd, res):
     """Evaluate the links at ``r`` and ``R(r) = r - r_lin - S g``; returns (max |R|, eps).
 
@@ -291,12 +301,10 @@ def generalized_alpha_run(
             r[i] = r_hat[i] + beta * dt * dt * ra0
         res_norm, eps = _residual(r, r_hat, rd_hat, cv, r_lin, S, t1, kinds, params, omegas,
                                   g, kmat, dmat, rd, res)
-        if eps > eps_peak:
-            eps_peak = eps
-        if eps >= 1.0:
-            return 2, step, newton_total, eps_peak
-        if not np.isfinite(res_norm):
-            return 1, step, newton_total, eps_peak
+        eps_peak = max(eps_peak, eps)
+        status = _link_status(eps, res_norm)
+        if status != OK:
+            return status, step, newton_total, eps_peak
         converged = res_norm == 0.0
         refresh = True
         for it in range(newton_max):
@@ -327,12 +335,10 @@ def generalized_alpha_run(
                     break
                 lam *= 0.5
             newton_total += 1
-            if eps > eps_peak:
-                eps_peak = eps
-            if eps >= 1.0:
-                return 2, step, newton_total, eps_peak
-            if not np.isfinite(trial):
-                return 1, step, newton_total, eps_peak
+            eps_peak = max(eps_peak, eps)
+            status = _link_status(eps, trial)
+            if status != OK:
+                return status, step, newton_total, eps_peak
             # keep the Jacobian (chord step) while full steps contract well
             refresh = lam < 1.0 or trial > 0.1 * res_norm
             worst = 0.0
