@@ -85,3 +85,18 @@ def test_bad_config_stops_before_any_job(tmp_path, edit, key):
     proc = smk("-n", "--configfile", str(bad), "--directory", str(tmp_path))
     assert proc.returncode != 0
     assert key in proc.stdout + proc.stderr
+
+
+def test_run_up_and_run_down_branches(tmp_path):
+    """sweep.direction: both gives two branches in one gathered dataset and one figure."""
+    cfg = tmp_path / "both.yaml"
+    cfg.write_text(TINY.read_text().replace("first_transient_revolutions: 10}",
+                                            "first_transient_revolutions: 10, direction: both}"))
+    proc = smk("-j2", "--configfile", str(cfg), "--directory", str(tmp_path),
+               "results/figures/fig10a.png", "results/tables/regimes_fig10a.csv")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    ds = xr.load_dataset(tmp_path / "results" / "sweeps" / "norub.nc")
+    assert list(ds["branch"].values) == ["up", "down"]
+    assert list(ds["rpm"].values) == [20000.0, 23000.0, 26000.0]
+    table = (tmp_path / "results" / "tables" / "regimes_fig10a.csv").read_text()
+    assert "\nup," in table and "\ndown," in table
