@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from rotorstudy.analysis.regimes import REGIMES
-from rotorstudy.solver import build_system, case_from_dict, largest_lyapunov, run_operating_point, start_state
+from rotorstudy.solver import build_system, case_from_dict, largest_lyapunov, run_operating_point
 from rotorstudy.study import REGIME_DEFAULTS, regime_indicators
 
 from conftest import ENGINE

@@ -1,16 +1,13 @@
 """Integrator physics: energy, modal solution, an independent stiff ODE solver, step refinement, divergence."""
-import copy
 import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
-import scipy.linalg as sla
 from scipy.integrate import solve_ivp
 
-from rotorstudy.engine.model import build_engine
-from rotorstudy.solver import (SimulationError, advance, build_system, case_from_dict, run_operating_point,
+from rotorstudy.solver import (advance, build_system, case_from_dict, run_operating_point,
                                start_state)
 from rotorstudy.solver.simulate import State
 from rotorstudy.yamlio import load_yaml

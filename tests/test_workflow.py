@@ -1,6 +1,4 @@
 """The Snakemake study: a tiny config end to end, the full default config as a dry run, bad config."""
-import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path

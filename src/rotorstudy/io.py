@@ -4,6 +4,7 @@ from __future__ import annotations
 import datetime as _dt
 import json
 import os
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -97,7 +98,5 @@ def write_netcdf(ds: xr.Dataset, path) -> None:
 
 def log_to(path) -> None:
     """Send this process's stdout and stderr to a log file (workflow scripts)."""
-    import sys
-
     fh = open(path, "w", buffering=1)
     sys.stdout = sys.stderr = fh

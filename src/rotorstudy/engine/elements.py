@@ -21,7 +21,7 @@ matrices it contributes, each square of size ``len(dofs)``: ``M()``, ``K()``,
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 

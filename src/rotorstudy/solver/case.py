@@ -24,6 +24,8 @@ import hashlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import yaml
+
 from ..engine.model import EngineError, validate_against_schema
 from ..yamlio import load_yaml
 
@@ -172,8 +174,6 @@ def case_from_dict(doc: dict, filename: str = "<case>", base_dir: Path | None = 
     rub = dict(doc.get("rub", {}))
     integ = dict(INTEGRATION_DEFAULTS)
     integ.update(doc.get("integration", {}))
-    import yaml
-
     return Case(
         engine_path=str(engine_path),
         name=doc.get("name", Path(filename).stem),

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..engine.assembly import Assembly, assemble
-from ..engine.modal import RPM, spool_speeds
+from ..engine.modal import spool_speeds
 from ..engine.model import Engine, load_engine
 from ..forces.links import BEARING, N_PARAMS, RUB, SFD, link_forces
 from .case import Case, CaseError
