@@ -1,12 +1,12 @@
 """Regime tables of the bifurcation studies and their comparison with the paper's text."""
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 
 import numpy as np
 
 from .analysis.regimes import REGIMES, regime_intervals
+from .io import write_csv
 
 
 def regime_class(label: str) -> str:
@@ -29,15 +29,8 @@ def write_regime_table(ds, node: int, spool: str, path) -> list:
         speeds, labels = figure_regimes(ds, node, spool, str(b))
         for lo, hi, lab in regime_intervals(speeds, labels):
             rows.append(dict(branch=str(b), from_rpm=float(lo), to_rpm=float(hi), regime=lab))
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp")
-    with tmp.open("w", newline="") as fh:
-        fh.write(f"# regimes of node {node} against the speed of {spool} (rpm); rule: rotorstudy.analysis.regimes\n")
-        w = csv.DictWriter(fh, fieldnames=["branch", "from_rpm", "to_rpm", "regime"])
-        w.writeheader()
-        w.writerows(rows)
-    tmp.replace(path)
+    write_csv(path, rows, ["branch", "from_rpm", "to_rpm", "regime"],
+              [f"regimes of node {node} against the speed of {spool} (rpm); rule: rotorstudy.analysis.regimes"])
     return rows
 
 

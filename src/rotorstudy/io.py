@@ -11,7 +11,7 @@ import numpy as np
 import xarray as xr
 
 from . import __version__
-from .analysis.signals import amplitude_spectrum, common_period_revolutions, peak_to_peak, poincare_section
+from .analysis.signals import amplitude_spectrum, peak_to_peak, poincare_section
 
 
 def provenance(system, extra: dict | None = None) -> dict:
@@ -60,11 +60,7 @@ def operating_point_dataset(system, record) -> xr.Dataset:
     ds = ds.assign_coords(frequency=("frequency", f, {"units": "Hz", "long_name": "frequency"}))
     ds["spectrum"] = (("frequency", "node", "direction"), amp.reshape(len(f), len(nodes), 2),
                       {"units": "m", "long_name": "amplitude spectrum (Hann window, coherent gain removed)"})
-    sections = dict(system.speeds)
-    common = common_period_revolutions(system.case.speed_ratio)
-    if common is not None:
-        sections["common"] = system.speeds[next(iter(system.speeds))] / common
-    for spool, om in sections.items():
+    for spool, om in system.poincare_speeds().items():
         ts, xs, _ = poincare_section(t, q.reshape(len(t), -1), v.reshape(len(t), -1), om)
         dim = f"rev_{spool}"
         ds = ds.assign_coords({f"poincare_time_{spool}": (dim, ts, {"units": "s"})})
@@ -100,3 +96,19 @@ def log_to(path) -> None:
     """Send this process's stdout and stderr to a log file (workflow scripts)."""
     fh = open(path, "w", buffering=1)
     sys.stdout = sys.stderr = fh
+
+
+def write_csv(path, rows: list, fieldnames: list, comments: list) -> None:
+    """Write ``rows`` (dicts) as CSV under ``# comment`` header lines, atomically."""
+    import csv
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp")
+    with tmp.open("w", newline="") as fh:
+        for line in comments:
+            fh.write(f"# {line}\n")
+        w = csv.DictWriter(fh, fieldnames=fieldnames)
+        w.writeheader()
+        w.writerows(rows)
+    tmp.replace(path)

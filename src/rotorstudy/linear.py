@@ -1,13 +1,13 @@
 """Linear-model products of the paper's Section 3: Table 3, mode shapes, Campbell diagram."""
 from __future__ import annotations
 
-import csv
-from pathlib import Path
 
 import numpy as np
 
 from .engine import assemble, campbell, load_engine, modal_analysis, spool_speeds
 from .engine.modal import RPM
+from .io import write_csv
+from .plots import save
 
 #: Table 3 of the paper: (mode, proposed model Hz, 3D model Hz)
 PAPER_TABLE3 = [(1, 140.73, 148.38), (2, 210.79, 219.53), (3, 270.12, 261.47)]
@@ -32,16 +32,9 @@ def table3_rows(engine_path) -> list:
 
 def write_table3(engine_path, out_csv) -> list:
     rows = table3_rows(engine_path)
-    out_csv = Path(out_csv)
-    out_csv.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out_csv.with_suffix(".tmp")
-    with tmp.open("w", newline="") as fh:
-        fh.write("# Table 3: first three natural frequencies of the linear model (Hz); supports 1, 5 at 1e8 N/m,\n")
-        fh.write("# the others 2.5e7 N/m, bearings as rigid links, standstill, undamped. error = rotorstudy/paper - 1.\n")
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
-    tmp.replace(out_csv)
+    write_csv(out_csv, rows, list(rows[0]), [
+        "Table 3: first three natural frequencies of the linear model (Hz); supports 1, 5 at 1e8 N/m,",
+        "the others 2.5e7 N/m, bearings as rigid links, standstill, undamped. error = rotorstudy/paper - 1."])
     return rows
 
 
@@ -85,7 +78,7 @@ def plot_mode_shapes(engine_path, out_png, n_modes: int = 3) -> None:
     np.atleast_1d(axes)[-1].set_xlabel("axial position z (m)  [triangles: bearing outer rings]")
     fig.suptitle("Linear model mode shapes (cf. paper Fig. 7)")
     fig.tight_layout()
-    _save(fig, out_png)
+    save(fig, out_png)
 
 
 def plot_campbell(engine_path, out_png, rpm_max: float = 42300.0, n: int = 61, n_modes: int = 8,
@@ -119,28 +112,10 @@ def plot_campbell(engine_path, out_png, rpm_max: float = 42300.0, n: int = 61, n
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    _save(fig, out_png)
+    save(fig, out_png)
     return cd.critical
 
 
-def _save(fig, out_png) -> None:
-    import matplotlib.pyplot as plt
-
-    out_png = Path(out_png)
-    out_png.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out_png.with_name(out_png.stem + ".tmp" + out_png.suffix)
-    fig.savefig(tmp, dpi=130)
-    plt.close(fig)
-    tmp.replace(out_png)
-
-
 def write_critical_speeds(critical: list, path) -> None:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp")
-    with tmp.open("w", newline="") as fh:
-        fh.write("# critical speeds of the linear model: 1x line of each spool crossing a mode (Campbell)\n")
-        w = csv.DictWriter(fh, fieldnames=["spool", "mode", "rpm", "spool_rpm", "frequency_hz", "whirl"])
-        w.writeheader()
-        w.writerows(critical)
-    tmp.replace(path)
+    write_csv(path, critical, ["spool", "mode", "rpm", "spool_rpm", "frequency_hz", "whirl"],
+              ["critical speeds of the linear model: 1x line of each spool crossing a mode (Campbell)"])

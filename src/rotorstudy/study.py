@@ -17,6 +17,7 @@ from .analysis.regimes import REGIMES, classify, incommensurate_peaks, poincare_
 from .analysis.signals import amplitude_spectrum, common_period_revolutions, peak_to_peak, poincare_section
 from .engine.modal import RPM, spool_speeds
 from .engine.model import load_engine, validate_against_schema
+from .io import write_csv
 from .solver import (SimulationError, build_system, case_from_dict, restart_state, run_operating_point,
                      start_state)
 from .yamlio import load_yaml
@@ -168,10 +169,7 @@ def sweep_chunk(case_doc: dict, rpms, first_transient: float, name: str, n_sampl
         newton[i] = rec.newton_per_step
         eps_peak[i] = rec.eps_peak
         flat_q, flat_v = rec.q, rec.v
-        sections = {s: system.speeds[s] for s in spools}
-        if common is not None:
-            sections["common"] = system.speeds[spools[0]] / common
-        for label, om in sections.items():
+        for label, om in system.poincare_speeds().items():
             _, xs, _ = poincare_section(rec.t, flat_q, flat_v, om)
             k = min(len(xs), n_max)
             out[f"poincare_{label}"][i, :k] = xs[:k].reshape(k, len(nodes), 2)
@@ -288,16 +286,7 @@ def sfd_efficiency_table(runs: dict, sfd: dict, node: int) -> list:
 
 
 def write_sfd_table(rows: list, path, target: str, node: int, rpm: float) -> None:
-    import csv
-
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp")
-    with tmp.open("w", newline="") as fh:
-        fh.write(f"# vibration reduction efficiency of {target}, node {node}, rotor1 {rpm:.0f} rpm\n")
-        fh.write("# efficiency = 1 - A/A0; A = steady peak-to-peak y displacement with the SFDs, "
-                 "A0 = the same without oil film (no SFD, squirrel cages kept)\n")
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
-    tmp.replace(path)
+    write_csv(path, rows, list(rows[0]), [
+        f"vibration reduction efficiency of {target}, node {node}, rotor1 {rpm:.0f} rpm",
+        "efficiency = 1 - A/A0; A = steady peak-to-peak y displacement with the SFDs, "
+        "A0 = the same without oil film (no SFD, squirrel cages kept)"])

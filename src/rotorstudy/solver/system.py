@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..analysis.signals import common_period_revolutions
 from ..engine.assembly import Assembly, assemble
 from ..engine.modal import spool_speeds
 from ..engine.model import Engine, load_engine
@@ -84,6 +85,15 @@ class System:
         g, *_ = self.link_state(q, v, t)
         a = self.assembly
         return np.linalg.solve(a.M, self.external_force(t) + self.B @ g - self.Ct @ v - a.K @ q)
+
+    def poincare_speeds(self) -> dict:
+        """Angular speeds (rad/s) of the Poincare sections: each spool, and ``"common"``
+        (the common period of the spools) when the speed ratio is rational."""
+        out = dict(self.speeds)
+        common = common_period_revolutions(self.case.speed_ratio)
+        if common is not None:
+            out["common"] = self.speeds[next(iter(self.speeds))] / common
+        return out
 
     def describe(self) -> str:
         ratio = "" if self.case.speed_ratio is None else f", speed ratio {self.case.speed_ratio:g}"
