@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
 from rotorstudy import __version__  # noqa: E402
-from rotorstudy.forces.links import link_forces  # noqa: E402
+from rotorstudy.forces.links import link_forces, link_forces_at, link_phases  # noqa: E402
 from rotorstudy.solver import advance, build_system, case_from_dict, set_time_step, start_state  # noqa: E402
 from rotorstudy.solver.simulate import State  # noqa: E402
 
@@ -51,15 +51,26 @@ def step_cost(rpm, rub, n_steps=5000):
 
 
 def force_cost(system, n=200000):
+    """Microseconds per evaluation of all link forces at a new time (phases and forces),
+    and per evaluation at a fixed time (forces only: a Newton iteration inside a step)."""
     from numba import njit
 
     L = system.links
 
     @njit(cache=False)
-    def loop(n, r, rd, kinds, params, omegas, g, km, dm):
+    def at_new_times(n, r, rd, kinds, params, omegas, dirs, phase, g, km, dm):
         acc = 0.0
         for k in range(n):
-            acc += link_forces(r, rd, k * 1e-6, kinds, params, omegas, g, km, dm)
+            acc += link_forces_at(r, rd, k * 1e-6, kinds, params, omegas, dirs, phase, g, km, dm)
+        return acc
+
+    @njit(cache=False)
+    def at_one_time(n, r, rd, kinds, params, omegas, dirs, phase, g, km, dm):
+        acc = 0.0
+        link_phases(1e-3, kinds, params, omegas, phase)
+        for k in range(n):
+            r[0] += 1e-12 * (k % 2 - 0.5)
+            acc += link_forces(r, rd, phase, kinds, params, omegas, dirs, g, km, dm)
         return acc
 
     st = start_state(system)
@@ -69,9 +80,14 @@ def force_cost(system, n=200000):
     g = np.zeros(2 * L.n)
     km = np.zeros((L.n, 2, 2))
     dm = np.zeros((L.n, 2, 2))
-    loop(10, r, rd, L.kinds, L.params, system.omegas, g, km, dm)
-    med, _ = median_time(lambda: loop(n, r, rd, L.kinds, L.params, system.omegas, g, km, dm))
-    return 1e6 * med / n
+    phase = np.zeros((L.n, 2))
+    out = {}
+    for label, fn in (("new_time", at_new_times), ("same_time", at_one_time)):
+        args = (r, rd, L.kinds, L.params, system.omegas, L.dirs, phase, g, km, dm)
+        fn(10, *args)
+        med, _ = median_time(lambda: fn(n, *args))
+        out[label] = 1e6 * med / n
+    return out
 
 
 def chunk_cost():

@@ -235,3 +235,4 @@ def test_sfd_tiny_offset_does_not_underflow():
     c = SFD["clearance"]
     expected = -SFD["mu"] * SFD["radius"] * SFD["length"] ** 3 / c**3 * math.pi / 2 * 0.125
     assert f[1] == pytest.approx(expected, rel=1e-12)
+

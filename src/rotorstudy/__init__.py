@@ -1,7 +1,46 @@
 """rotorstudy: nonlinear vibration of whole aeroengines (rotors, bearings, SFDs, casing, rub)."""
+from __future__ import annotations
+
+import hashlib
+import os
 from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
 
 try:
     __version__ = version("rotorstudy")
 except PackageNotFoundError:  # running from a source tree without installation
     __version__ = "0.0.0+unknown"
+
+
+def _source_hash(root: Path | None = None) -> str:
+    """Hash of the Python sources under ``root`` (default: this package)."""
+    root = Path(__file__).parent if root is None else Path(root)
+    h = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        h.update(path.relative_to(root).as_posix().encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def _set_numba_cache_dir() -> None:
+    """Keep Numba's compiled kernels in a directory named after the source hash.
+
+    Numba invalidates a cached function only when its own file changes, not
+    when a kernel it calls in another file does: an edit of
+    ``forces/kernels.py`` would leave ``forces/links.py`` and the integrator
+    running the old kernel. A cache directory per source version cannot go
+    stale. ``NUMBA_CACHE_DIR`` set by the user wins.
+    """
+    if "NUMBA_CACHE_DIR" in os.environ:
+        return
+    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    os.environ["NUMBA_CACHE_DIR"] = str(base / "rotorstudy" / "numba" / _source_hash())
+    try:  # numba already imported: its config was read at import
+        from numba.core import config
+
+        config.CACHE_DIR = os.environ["NUMBA_CACHE_DIR"]
+    except ImportError:  # pragma: no cover
+        pass
+
+
+_set_numba_cache_dir()

@@ -2,8 +2,11 @@
 
 Each kernel returns the force on the *first* body of its relative coordinate
 and the derivatives the implicit integrator needs. All are small pure
-functions of scalars; rolling elements and blades are stepped round with
-angle-addition recurrences instead of one ``sin``/``cos`` pair each.
+functions; rolling elements and blades are turned round by angle addition
+from the first one's direction and a precomputed table of ``(cos, sin)(2 pi j/n)``
+(:func:`element_directions`) instead of one ``sin``/``cos`` pair each. The
+``*_at_phase`` forms take the first direction as ``(cos, sin)`` so the
+integrator computes it once per time step, not once per Newton iteration.
 
 The readable references that the tests compare against are in
 :mod:`rotorstudy.forces.reference`.
@@ -12,17 +15,61 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 TWO_PI = 2.0 * math.pi
 
 
 @njit(cache=True)
-def _power(d, exponent):
-    """``d**exponent`` for ``d > 0``; the ball law (3/2) without ``pow``."""
+def _stiffness_factor(d, exponent):
+    """``d**(exponent - 1)`` for ``d > 0``, so that the load is ``c_b d * factor`` and the
+    contact stiffness ``exponent c_b factor`` with no division: ``sqrt(d)`` for the
+    ball law (3/2), else ``exp((exponent - 1) log d)`` (half the cost of ``pow``
+    here; relative error ~1e-15)."""
     if exponent == 1.5:
-        return d * math.sqrt(d)
-    return math.pow(d, exponent)
+        return math.sqrt(d)
+    return math.exp((exponent - 1.0) * math.log(d))
+
+
+@njit(cache=True)
+def element_directions(n):
+    """``(cos, sin)`` of ``2 pi j / n`` for ``j = 0 .. n-1``, shape (n, 2)."""
+    out = np.empty((n, 2))
+    for j in range(n):
+        out[j, 0] = math.cos(TWO_PI * j / n)
+        out[j, 1] = math.sin(TWO_PI * j / n)
+    return out
+
+
+@njit(cache=True)
+def bearing_at_phase(x, y, c0, s0, dirs, row, n_rolling, c_b, clearance, exponent):
+    """:func:`bearing_kernel` with the first element's direction ``(c0, s0)`` given.
+
+    Element ``j`` points along ``(c0, s0)`` turned by ``dirs[row, j]`` (angle
+    addition with a precomputed table: no trig call, and no serial recurrence
+    that would chain the elements' latencies). The table and its row are
+    passed, not a slice of it: a slice is a new array object per call.
+    """
+    fx = 0.0
+    fy = 0.0
+    kxx = 0.0
+    kxy = 0.0
+    kyy = 0.0
+    for j in range(n_rolling):
+        c = c0 * dirs[row, j, 0] - s0 * dirs[row, j, 1]
+        s = s0 * dirs[row, j, 0] + c0 * dirs[row, j, 1]
+        d = x * c + y * s - clearance
+        if d > 0.0:
+            h = c_b * _stiffness_factor(d, exponent)
+            p = h * d
+            fx -= p * c
+            fy -= p * s
+            k = exponent * h
+            kxx += k * c * c
+            kxy += k * c * s
+            kyy += k * s * s
+    return fx, fy, kxx, kxy, kyy
 
 
 @njit(cache=True)
@@ -34,7 +81,8 @@ def bearing_kernel(x, y, cage_angle, n_rolling, c_b, clearance, exponent):
     x, y : float
         Rotor minus outer ring displacement, m.
     cage_angle : float
-        Angle of the first rolling element, rad (``omega_cage * t``).
+        Angle of the first rolling element, rad (``omega_cage * t``); element
+        ``j`` is at ``cage_angle + 2 pi j / n_rolling``.
     n_rolling : int
     c_b : float
         Hertz contact stiffness, N/m**exponent.
@@ -49,27 +97,12 @@ def bearing_kernel(x, y, cage_angle, n_rolling, c_b, clearance, exponent):
         Force on the rotor, N (the outer ring receives the opposite).
     kxx, kxy, kyy : float
         Tangent stiffness ``-d(fx, fy)/d(x, y)``, N/m (symmetric).
+
+    The integrator calls :func:`bearing_at_phase` with a stored direction table.
     """
-    step = TWO_PI / n_rolling
-    cs, sn = math.cos(step), math.sin(step)
-    c, s = math.cos(cage_angle), math.sin(cage_angle)
-    fx = 0.0
-    fy = 0.0
-    kxx = 0.0
-    kxy = 0.0
-    kyy = 0.0
-    for _ in range(n_rolling):
-        d = x * c + y * s - clearance
-        if d > 0.0:
-            p = c_b * _power(d, exponent)
-            fx -= p * c
-            fy -= p * s
-            k = exponent * p / d
-            kxx += k * c * c
-            kxy += k * c * s
-            kyy += k * s * s
-        c, s = c * cs - s * sn, s * cs + c * sn
-    return fx, fy, kxx, kxy, kyy
+    dirs = element_directions(n_rolling).reshape(1, n_rolling, 2)
+    return bearing_at_phase(x, y, math.cos(cage_angle), math.sin(cage_angle), dirs, 0,
+                            n_rolling, c_b, clearance, exponent)
 
 
 @njit(cache=True)
@@ -121,14 +154,14 @@ def _integrals_from_g1(eps, ca, sa, cb, sb, g1):
     ``w = 1 - eps cos`` gives ``I_cc = (G3 - 2 G2 + G1)/eps^2``, ``I_ss = G3 - I_cc``,
     and ``I_cs`` has the antiderivative ``(1/w - 1/(2 w^2))/eps^2``.
     """
-    s2 = 1.0 - eps * eps
-    wa = 1.0 - eps * ca
-    wb = 1.0 - eps * cb
-    g2 = eps * (sb / wb - sa / wa) / s2 + g1 / s2
-    g3 = eps * (sb / (wb * wb) - sa / (wa * wa)) / (2.0 * s2) + 1.5 * g2 / s2 - 0.5 * g1 / s2
-    e2 = eps * eps
-    icc = (g3 - 2.0 * g2 + g1) / e2
-    ics = ((-0.5 / (wb * wb) + 1.0 / wb) - (-0.5 / (wa * wa) + 1.0 / wa)) / e2
+    is2 = 1.0 / (1.0 - eps * eps)
+    iwa = 1.0 / (1.0 - eps * ca)
+    iwb = 1.0 / (1.0 - eps * cb)
+    ie2 = 1.0 / (eps * eps)
+    g2 = (eps * (sb * iwb - sa * iwa) + g1) * is2
+    g3 = (0.5 * eps * (sb * iwb * iwb - sa * iwa * iwa) + 1.5 * g2 - 0.5 * g1) * is2
+    icc = (g3 - 2.0 * g2 + g1) * ie2
+    ics = ((iwb - 0.5 * iwb * iwb) - (iwa - 0.5 * iwa * iwa)) * ie2
     iss = g3 - icc
     return icc, ics, iss
 
@@ -159,17 +192,36 @@ def half_film_integrals(eps, crel, srel):
     from ``rel`` algebraically, and over a half of length pi the integral of
     ``1/(1 - eps cos)`` is ``(2/sqrt(1-eps^2)) atan2(k, (k^2 - 1) sin(a)/2)`` with
     ``k = sqrt((1+eps)/(1-eps))``: the half-angle tangent addition formula with
-    ``b - a = pi``, whose angle always lies in (0, pi). Same results as
-    :func:`sommerfeld_integrals` on that interval.
+    ``b - a = pi``, whose angle always lies in (0, pi). Both arguments scaled
+    by ``1 - eps > 0``, that is ``atan2(sqrt(1 - eps^2), eps sin(a))``. Same
+    results as :func:`sommerfeld_integrals` on that interval.
     """
     ca, sa = srel, -crel  # a = rel - pi/2
     cb, sb = -srel, crel  # b = rel + pi/2
     if eps < 0.05:
         return _sommerfeld_series(eps, ca, sa, cb, sb, math.pi)
     root = math.sqrt(1.0 - eps * eps)
-    ratio = math.sqrt((1.0 + eps) / (1.0 - eps))
-    g1 = 2.0 / root * math.atan2(ratio, eps / (1.0 - eps) * sa)
+    g1 = 2.0 / root * math.atan2(root, eps * sa)
     return _integrals_from_g1(eps, ca, sa, cb, sb, g1)
+
+
+@njit(cache=True)
+def _polar(x, y):
+    """``(r, cos, sin)`` of the vector ``(x, y)``; ``(0, 1, 0)`` for the zero vector.
+
+    One square root and one division where ``x*x + y*y`` is a normal number;
+    ``hypot`` and two divisions below that, where the squares would underflow
+    (a 1e-161 m offset must still give a unit direction).
+    """
+    r2 = x * x + y * y
+    if r2 > 1e-290:
+        r = math.sqrt(r2)
+        ir = 1.0 / r
+        return r, x * ir, y * ir
+    r = math.hypot(x, y)
+    if r > 0.0:
+        return r, x / r, y / r
+    return 0.0, 1.0, 0.0
 
 
 @njit(cache=True)
@@ -206,25 +258,24 @@ def sfd_kernel(x, y, vx, vy, mu, radius, length, clearance):
         model does not apply: all outputs but ``eps`` are NaN and the caller
         must stop (the integrator reports it with the case and speed).
     """
-    r = math.hypot(x, y)  # no underflow of x*x for tiny offsets
-    eps = r / clearance
+    return sfd_film(x, y, vx, vy, mu * radius * length**3 / clearance**3, 1.0 / clearance)
+
+
+@njit(cache=True)
+def sfd_film(x, y, vx, vy, scale, inv_clearance):
+    """:func:`sfd_kernel` with ``scale = mu R L^3 / C^3`` (N s/m) and ``1/C`` (1/m) given."""
+    r, cphi, sphi = _polar(x, y)
+    eps = r * inv_clearance
     if eps >= 1.0:
         nan = math.nan
         return nan, nan, nan, nan, nan, eps
-    if r > 0.0:
-        cphi, sphi = x / r, y / r
-    else:
-        cphi, sphi = 1.0, 0.0
-    v = math.hypot(vx, vy)
-    if v > 0.0:
-        cpsi, spsi = vx / v, vy / v
-    else:  # no squeeze: take the half a forward whirl would press
+    v, cpsi, spsi = _polar(vx, vy)
+    if v == 0.0:  # no squeeze: take the half a forward whirl would press
         cpsi, spsi = -sphi, cphi
     # velocity direction relative to the eccentricity direction
     crel = cpsi * cphi + spsi * sphi
     srel = spsi * cphi - cpsi * sphi
     icc, ics, iss = half_film_integrals(eps, crel, srel)
-    scale = mu * radius * length**3 / clearance**3
     # rotate the eccentric-frame matrix [[icc, ics], [ics, iss]] by phi
     c2 = cphi * cphi
     s2 = sphi * sphi
@@ -235,6 +286,42 @@ def sfd_kernel(x, y, vx, vy, mu, radius, length, clearance):
     fx = -(dxx * vx + dxy * vy)
     fy = -(dxy * vx + dyy * vy)
     return fx, fy, dxx, dxy, dyy, eps
+
+
+@njit(cache=True)
+def rub_at_phase(x, y, c0, s0, dirs, row, n_blades, k_c, friction, gap, depth, half_width,
+                 c_zone, s_zone, cos_half_width, spin_sign):
+    """:func:`rub_kernel` with the first blade's direction ``(c0, s0)`` given (blade
+    ``j`` turned from it by ``dirs[row, j]``), the deformation centre as ``(c_zone, s_zone) = (cos, sin)(angle)`` and
+    ``cos_half_width = cos(half_width)``."""
+    fs = friction * spin_sign
+    fx = 0.0
+    fy = 0.0
+    kxx = 0.0
+    kxy = 0.0
+    kyx = 0.0
+    kyy = 0.0
+    for j in range(n_blades):
+        c = c0 * dirs[row, j, 0] - s0 * dirs[row, j, 1]
+        s = s0 * dirs[row, j, 0] + c0 * dirs[row, j, 1]
+        g = gap
+        if depth > 0.0:
+            dot = c * c_zone + s * s_zone
+            if dot >= cos_half_width:
+                dt = math.atan2(s * c_zone - c * s_zone, dot)
+                g = gap - depth * (0.5 + 0.5 * math.cos(math.pi * dt / half_width))
+        p = x * c + y * s - g
+        if p > 0.0:
+            ux = c - fs * s
+            uy = s + fs * c
+            fn = k_c * p
+            fx -= fn * ux
+            fy -= fn * uy
+            kxx += k_c * ux * c
+            kxy += k_c * ux * s
+            kyx += k_c * uy * c
+            kyy += k_c * uy * s
+    return fx, fy, kxx, kxy, kyx, kyy
 
 
 @njit(cache=True)
@@ -255,36 +342,9 @@ def rub_kernel(x, y, blade_angle, n_blades, k_c, friction, gap, depth, angle, ha
         Force on the rotor (blade disk), N; the casing receives the opposite.
     kxx, kxy, kyx, kyy : float
         Tangent stiffness ``-d(fx, fy)/d(x, y)``, N/m (not symmetric with friction).
+
+    The integrator calls :func:`rub_at_phase` with stored tables and constants.
     """
-    step = TWO_PI / n_blades
-    cs, sn = math.cos(step), math.sin(step)
-    c, s = math.cos(blade_angle), math.sin(blade_angle)
-    c0, s0 = math.cos(angle), math.sin(angle)
-    cos_beta = math.cos(half_width)
-    fs = friction * spin_sign
-    fx = 0.0
-    fy = 0.0
-    kxx = 0.0
-    kxy = 0.0
-    kyx = 0.0
-    kyy = 0.0
-    for _ in range(n_blades):
-        g = gap
-        if depth > 0.0:
-            dot = c * c0 + s * s0
-            if dot >= cos_beta:
-                dt = math.atan2(s * c0 - c * s0, dot)
-                g = gap - depth * (0.5 + 0.5 * math.cos(math.pi * dt / half_width))
-        p = x * c + y * s - g
-        if p > 0.0:
-            ux = c - fs * s
-            uy = s + fs * c
-            fn = k_c * p
-            fx -= fn * ux
-            fy -= fn * uy
-            kxx += k_c * ux * c
-            kxy += k_c * ux * s
-            kyx += k_c * uy * c
-            kyy += k_c * uy * s
-        c, s = c * cs - s * sn, s * cs + c * sn
-    return fx, fy, kxx, kxy, kyx, kyy
+    dirs = element_directions(n_blades).reshape(1, n_blades, 2)
+    return rub_at_phase(x, y, math.cos(blade_angle), math.sin(blade_angle), dirs, 0, n_blades, k_c, friction, gap, depth, half_width, math.cos(angle), math.sin(angle),
+                        math.cos(half_width), spin_sign)

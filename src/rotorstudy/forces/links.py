@@ -4,43 +4,110 @@ A *link table* is plain arrays:
 
 ``kinds[l]``
     ``BEARING``, ``SFD`` or ``RUB``.
-``params[l, :]``
+``params[l, :]`` (built by :func:`link_row`)
     bearing: ``n_rolling, c_b, clearance, exponent, cage_ratio, spool``
-    sfd: ``mu, radius, length, clearance``
-    rub: ``n_blades, k_c, friction, gap, depth, angle, half_width, spool, x0, y0``
+    sfd: ``mu, radius, length, clearance, mu radius length^3 / clearance^3, 1 / clearance``
+    rub: ``n_blades, k_c, friction, gap, depth, angle, half_width, spool, x0, y0,
+    cos(angle), sin(angle), cos(half_width)``
     (``x0, y0``: the disk-casing position the gap is measured from, m)
+``dirs[l, j, :]`` (built by :func:`direction_table`)
+    ``(cos, sin)(2 pi j / n)`` of rolling element or blade ``j``.
 
 The relative coordinate of link ``l`` is ``r[2l:2l+2]`` (first body minus
 second body) and its velocity ``rd[2l:2l+2]``; ``omegas[s]`` is the spin
-speed of spool ``s`` in rad/s.
+speed of spool ``s`` in rad/s. An evaluation at time ``t`` is
+:func:`link_phases` (the direction of each link's first rolling element or
+blade: one ``cos``/``sin`` pair per link) followed by :func:`link_forces`;
+the integrator calls the first once per time step and the second once per
+Newton iteration.
 """
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from numba import njit
 
-from .kernels import bearing_kernel, rub_kernel, sfd_kernel
+from .kernels import bearing_at_phase, element_directions, rub_at_phase, sfd_film
 
 BEARING = 0
 SFD = 1
 RUB = 2
-N_PARAMS = 10
+N_PARAMS = 13
+
+
+def link_row(kind: int, values) -> np.ndarray:
+    """The ``params`` row of a link from its defining values (see the module docstring),
+    with the constants the kernels need precomputed."""
+    row = np.zeros(N_PARAMS)
+    row[: len(values)] = values
+    if kind == SFD:
+        row[4], row[5] = row[0] * row[1] * row[2] ** 3 / row[3] ** 3, 1.0 / row[3]
+    elif kind == RUB:
+        row[10], row[11], row[12] = math.cos(row[5]), math.sin(row[5]), math.cos(row[6])
+    return row
+
+
+def direction_table(kinds: np.ndarray, params: np.ndarray) -> np.ndarray:
+    """``dirs[l, j] = (cos, sin)(2 pi j / n_l)`` for the bearings and rubs, shape (L, n_max, 2)."""
+    counts = [int(p[0]) if k in (BEARING, RUB) else 0 for k, p in zip(kinds, params)]
+    dirs = np.zeros((len(counts), max(counts, default=0) or 1, 2))
+    for l, n in enumerate(counts):
+        if n:
+            dirs[l, :n] = element_directions(n)
+    return dirs
 
 
 @njit(cache=True)
-def link_forces(r, rd, t, kinds, params, omegas, g, kmat, dmat):
+def link_phases(t, kinds, params, omegas, phase):
+    """Direction ``phase[l] = (cos, sin)`` of each link's first rolling element or blade at ``t``.
+
+    Bearing: cage angle ``cage_ratio * omega * t``; rub: ``2 pi / N + omega t``
+    (blade ``i`` of ``1..N`` at ``2 pi i / N + omega t``). SFDs have none.
+    Links at the same angle (bearings of one spool with one cage ratio)
+    share one ``cos``/``sin`` evaluation.
+    """
+    for l in range(kinds.shape[0]):
+        if kinds[l] == BEARING:
+            ang = omegas[int(params[l, 5])] * params[l, 4] * t
+        elif kinds[l] == RUB:
+            ang = 2.0 * np.pi / params[l, 0] + omegas[int(params[l, 7])] * t
+        else:
+            phase[l, 0] = 1.0
+            phase[l, 1] = 0.0
+            continue
+        same = -1
+        for m in range(l):
+            if kinds[m] == kinds[l] and params[m, 0] == params[l, 0] and (
+                (kinds[l] == BEARING and params[m, 4] == params[l, 4] and params[m, 5] == params[l, 5])
+                or (kinds[l] == RUB and params[m, 7] == params[l, 7])
+            ):
+                same = m
+                break
+        if same >= 0:
+            phase[l, 0] = phase[same, 0]
+            phase[l, 1] = phase[same, 1]
+        else:
+            phase[l, 0] = math.cos(ang)
+            phase[l, 1] = math.sin(ang)
+
+
+@njit(cache=True, inline="always")
+def link_forces(r, rd, phase, kinds, params, omegas, dirs, g, kmat, dmat):
     """Forces of all links and their derivatives.
 
     Parameters
     ----------
     r, rd : ndarray (2 L,)
         Relative displacements (m) and velocities (m/s).
-    t : float
-        Time, s.
+    phase : ndarray (L, 2)
+        First element / blade directions from :func:`link_phases`.
     kinds : int64 array (L,)
-    params : float array (L, 10)
+    params : float array (L, N_PARAMS)
     omegas : float array
-        Spool speeds, rad/s.
+        Spool speeds, rad/s (their signs set the rubs' friction sense).
+    dirs : float array (L, n_max, 2)
+        Element direction table (:func:`direction_table`).
     g : ndarray (2 L,), out
         Force on the first body of each link, N.
     kmat, dmat : ndarray (L, 2, 2), out
@@ -54,31 +121,31 @@ def link_forces(r, rd, t, kinds, params, omegas, g, kmat, dmat):
     """
     eps_max = 0.0
     for l in range(kinds.shape[0]):
+        # scalars only: a row view params[l] would be a new array object per link
         x = r[2 * l]
         y = r[2 * l + 1]
-        p = params[l]
         k = kinds[l]
         kxy2 = 0.0
         dxx = 0.0
         dxy = 0.0
         dyy = 0.0
         if k == BEARING:
-            om = omegas[int(p[5])]
-            fx, fy, kxx, kxy, kyy = bearing_kernel(x, y, om * p[4] * t, int(p[0]), p[1], p[2], p[3])
+            fx, fy, kxx, kxy, kyy = bearing_at_phase(x, y, phase[l, 0], phase[l, 1], dirs, l, int(params[l, 0]),
+                                                     params[l, 1], params[l, 2], params[l, 3])
             kxy2 = kxy
         elif k == SFD:
-            fx, fy, dxx, dxy, dyy, eps = sfd_kernel(x, y, rd[2 * l], rd[2 * l + 1], p[0], p[1], p[2], p[3])
+            fx, fy, dxx, dxy, dyy, eps = sfd_film(x, y, rd[2 * l], rd[2 * l + 1], params[l, 4], params[l, 5])
             if eps > eps_max:
                 eps_max = eps
             kxx = 0.0
             kxy = 0.0
             kyy = 0.0
         else:
-            om = omegas[int(p[7])]
-            sign = 1.0 if om >= 0.0 else -1.0
-            n = int(p[0])
-            fx, fy, kxx, kxy, kxy2, kyy = rub_kernel(
-                x - p[8], y - p[9], 2.0 * np.pi / n + om * t, n, p[1], p[2], p[3], p[4], p[5], p[6], sign
+            sign = 1.0 if omegas[int(params[l, 7])] >= 0.0 else -1.0
+            fx, fy, kxx, kxy, kxy2, kyy = rub_at_phase(
+                x - params[l, 8], y - params[l, 9], phase[l, 0], phase[l, 1], dirs, l, int(params[l, 0]),
+                params[l, 1], params[l, 2], params[l, 3], params[l, 4], params[l, 6], params[l, 10],
+                params[l, 11], params[l, 12], sign,
             )
         g[2 * l] = fx
         g[2 * l + 1] = fy
@@ -91,3 +158,10 @@ def link_forces(r, rd, t, kinds, params, omegas, g, kmat, dmat):
         dmat[l, 1, 0] = dxy
         dmat[l, 1, 1] = dyy
     return eps_max
+
+
+@njit(cache=True)
+def link_forces_at(r, rd, t, kinds, params, omegas, dirs, phase, g, kmat, dmat):
+    """One evaluation at time ``t``: :func:`link_phases` then :func:`link_forces`."""
+    link_phases(t, kinds, params, omegas, phase)
+    return link_forces(r, rd, phase, kinds, params, omegas, dirs, g, kmat, dmat)

@@ -21,18 +21,24 @@ from step to step. One step reduces to
     A q1 = rhs(q0, v0, a0, g0, t0, t1) + B g1,
     A = K + gamma/(beta dt) Ct + (1-alpha_m)/((1-alpha_f) beta dt^2) M,
 
-so ``q1 = q_lin + P g1`` with ``q_lin = A^-1 rhs`` (one sparse product and
-one dense product with the pre-computed ``A^-1``) and ``P = A^-1 B``. Only
-the ``2 L`` link coordinates are unknown: ``r1 = B^T q_lin + S g(r1, rd1, t1)``
-with ``S = B^T P`` and ``rd1`` affine in ``r1``; a Newton iteration with line
-search solves that small system. Accuracy alone sets ``dt``.
+so ``q1 = q_lin + P g1`` with ``q_lin = A^-1 rhs`` (one sparse product of
+``M``, ``Ct`` and ``K`` on their common pattern and one dense product with
+the pre-computed ``A^-1``) and ``P = A^-1 B``. Only the ``2 L`` link
+coordinates are unknown: ``r1 = B^T q_lin + S g(r1, rd1, t1)`` with
+``S = B^T P`` and ``rd1`` affine in ``r1``; a Newton iteration with line
+search solves that small system (see :func:`generalized_alpha_run` for the
+predictor and when the Newton matrix is refactored). Accuracy alone sets ``dt``.
 """
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
 
-from ..forces.links import link_forces
+from ..forces.links import link_forces, link_phases
+
+# Newton acceptance: floor of the contraction estimate, and the steps it is trusted for
+THETA_MIN = 0.1
+CHECK_EVERY = 8
 
 # status codes returned by the kernel
 OK = 0
@@ -42,16 +48,7 @@ BOUND_EXCEEDED = 3
 NEWTON_FAILED = 4
 
 
-@njit(cache=True)
-def _csr_matvec(indptr, indices, data, x, out):
-    for i in range(out.shape[0]):
-        acc = 0.0
-        for j in range(indptr[i], indptr[i + 1]):
-            acc += data[j] * x[indices[j]]
-        out[i] = acc
-
-
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _gather(q, dof_a, dof_b, out):
     """Relative coordinates ``q[dof_a] - q[dof_b]`` (index -1 means ground)."""
     for i in range(out.shape[0]):
@@ -81,15 +78,15 @@ def _lu_factor(a, piv):
         d = a[k, k]
         if d == 0.0:
             continue
+        inv = 1.0 / d
         for i in range(k + 1, n):
-            a[i, k] /= d
-            f = a[i, k]
-            if f != 0.0:
-                for j in range(k + 1, n):
-                    a[i, j] -= f * a[k, j]
+            f = a[i, k] * inv
+            a[i, k] = f
+            for j in range(k + 1, n):
+                a[i, j] -= f * a[k, j]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _lu_solve(a, piv, b):
     n = a.shape[0]
     for k in range(n):
@@ -110,7 +107,7 @@ def _lu_solve(a, piv, b):
         b[i] = acc / a[i, i]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _link_status(eps, residual_norm):
     """``SFD_CONTACT`` if an SFD ring touched its housing, ``NONFINITE`` if the residual is not finite."""
     if eps >= 1.0:
@@ -120,8 +117,8 @@ def _link_status(eps, residual_norm):
     return OK
 
 
-@njit(cache=True)
-def _residual(r, r_hat, rd_hat, cv, r_lin, S, t1, kinds, params, omegas, g, kmat, dmat, rd, res):
+@njit(cache=True, inline="always")
+def _residual(r, r_hat, rd_hat, cv, r_lin, S, phase, kinds, params, omegas, dirs, g, kmat, dmat, rd, res):
     """Evaluate the links at ``r`` and ``R(r) = r - r_lin - S g``; returns (max |R|, eps).
 
     The link velocities follow the Newmark relation ``rd = rd_hat + cv (r - r_hat)``.
@@ -129,15 +126,31 @@ def _residual(r, r_hat, rd_hat, cv, r_lin, S, t1, kinds, params, omegas, g, kmat
     m2 = r.shape[0]
     for i in range(m2):
         rd[i] = rd_hat[i] + cv * (r[i] - r_hat[i])
-    eps = link_forces(r, rd, t1, kinds, params, omegas, g, kmat, dmat)
+    eps = link_forces(r, rd, phase, kinds, params, omegas, dirs, g, kmat, dmat)
     norm = 0.0
-    sg = S @ g
     for i in range(m2):
-        acc = r[i] - r_lin[i] - sg[i]
+        acc = r[i] - r_lin[i]
+        for j in range(m2):
+            acc -= S[i, j] * g[j]
         res[i] = acc
         if not abs(acc) <= norm:
             norm = abs(acc) if np.isfinite(acc) else np.inf
     return norm, eps
+
+
+@njit(cache=True)
+def _newton_matrix(S, kmat, dmat, cv, jac, piv):
+    """Factor ``J = dR/dr = I + S blockdiag(kmat + cv dmat)`` in place into ``jac``."""
+    m2 = S.shape[0]
+    for i in range(m2):
+        for l in range(kmat.shape[0]):
+            for b in range(2):
+                jac[i, 2 * l + b] = (
+                    S[i, 2 * l] * (kmat[l, 0, b] + cv * dmat[l, 0, b])
+                    + S[i, 2 * l + 1] * (kmat[l, 1, b] + cv * dmat[l, 1, b])
+                )
+        jac[i, i] += 1.0
+    _lu_factor(jac, piv)
 
 
 def alpha_parameters(rho_inf):
@@ -156,14 +169,39 @@ def effective_matrix(K, Ct, M, dt, rho_inf):
 
 
 def history_operator(K, Ct, M, rho_inf):
-    """``[M, Ct, -alpha_f K] / (1 - alpha_f)``: the step's right-hand side from ``[u; w; q0]``."""
+    """The step's right-hand side ``[M u + Ct w - alpha_f K q0] / (1 - alpha_f)`` as one
+    sparse pattern with three values per entry.
+
+    Returns
+    -------
+    (indptr, indices, values)
+        CSR arrays of the union of the patterns of ``M``, ``Ct`` and ``K``;
+        ``values[j] = (M, Ct, -alpha_f K)[i, indices[j]] / (1 - alpha_f)``, shape (nnz, 3),
+        applied by :func:`_history_product` to the columns ``(u, w, q0)``.
+    """
     import scipy.sparse as sp
 
     am, af, gamma, beta = alpha_parameters(rho_inf)
-    return sp.hstack([sp.csr_matrix(M), sp.csr_matrix(Ct), sp.csr_matrix(-af * K)]).tocsr() / (1.0 - af)
+    blocks = [sp.csr_matrix(M), sp.csr_matrix(Ct), sp.csr_matrix(-af * K)]
+    pattern = (abs(blocks[0]) + abs(blocks[1]) + abs(blocks[2])).tocsr()
+    pattern.sort_indices()
+    rows = np.repeat(np.arange(pattern.shape[0]), np.diff(pattern.indptr))
+    values = np.stack([np.asarray(b[rows, pattern.indices]).ravel() for b in blocks], axis=1) / (1.0 - af)
+    return pattern.indptr.astype(np.int64), pattern.indices.astype(np.int64), np.ascontiguousarray(values)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def _history_product(indptr, indices, values, uwq, out):
+    """``out = H [u, w, q0]`` with ``uwq[:, 0:3] = (u, w, q0)`` (see :func:`history_operator`)."""
+    for i in range(out.shape[0]):
+        acc = 0.0
+        for j in range(indptr[i], indptr[i + 1]):
+            c = indices[j]
+            acc += values[j, 0] * uwq[c, 0] + values[j, 1] * uwq[c, 1] + values[j, 2] * uwq[c, 2]
+        out[i] = acc
+
+
+@njit(cache=True, inline="always")
 def _add_loads(rhs, coef, t, f_const, exc_dofs, exc_amp, exc_omega, exc_phase):
     """``rhs += coef * f(t)``: constant load plus the harmonic (unbalance) loads."""
     n = rhs.shape[0]
@@ -175,7 +213,7 @@ def _add_loads(rhs, coef, t, f_const, exc_dofs, exc_amp, exc_omega, exc_phase):
         rhs[exc_dofs[e, 1]] += coef * exc_amp[e] * np.sin(ph)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _add_link_loads(rhs, coef, g, dof_a, dof_b):
     """``rhs += coef * B g``."""
     for j in range(g.shape[0]):
@@ -185,12 +223,69 @@ def _add_link_loads(rhs, coef, g, dof_a, dof_b):
             rhs[dof_b[j]] -= coef * g[j]
 
 
+def block_inverse(A):
+    """Inverse of ``A`` by the diagonal blocks of its sparsity pattern.
+
+    In the nonlinear-support model the rotors touch the static structure only
+    through the nonlinear links, so ``A`` falls apart into independent blocks
+    (the paper's engine: 32 + 32 + 44 + 44 DOFs), and their inverses are a
+    quarter of the dense ``A^-1``.
+
+    Returns
+    -------
+    (starts, dofs, blocks)
+        Block ``b`` holds the DOFs ``dofs[starts[b]:starts[b+1]]`` (sorted) and
+        its inverse is ``blocks[b, :nb, :nb]`` (zero-padded to the largest block).
+    """
+    import scipy.sparse as sp
+    from scipy.sparse.csgraph import connected_components
+
+    n_blocks, labels = connected_components(sp.csr_matrix(A != 0), directed=False)
+    groups = [np.nonzero(labels == b)[0] for b in range(n_blocks)]
+    groups.sort(key=lambda g: g[0])
+    nmax = max(len(g) for g in groups)
+    blocks = np.zeros((n_blocks, nmax, nmax))
+    for b, g in enumerate(groups):
+        blocks[b, : len(g), : len(g)] = np.linalg.inv(A[np.ix_(g, g)])
+    starts = np.concatenate([[0], np.cumsum([len(g) for g in groups])]).astype(np.int64)
+    return starts, np.concatenate(groups).astype(np.int64), blocks
+
+
+# blocks above this size go through BLAS; below it a loop the compiler vectorizes is faster
+_BLAS_BLOCK = 64
+
+
+@njit(cache=True, fastmath={"reassoc", "contract"})
+def _block_solve(starts, dofs, blocks, rhs, out, xb, yb):
+    """``out = A^-1 rhs`` from :func:`block_inverse` (``xb``, ``yb``: work arrays of the
+    padded block size). Reassociation lets the row sums vectorize; no NaN/inf
+    assumption is made."""
+    nmax = blocks.shape[1]
+    for b in range(starts.shape[0] - 1):
+        s0 = starts[b]
+        nb = starts[b + 1] - s0
+        for j in range(nb):
+            xb[j] = rhs[dofs[s0 + j]]
+        if nb > _BLAS_BLOCK:
+            for j in range(nb, nmax):
+                xb[j] = 0.0
+            np.dot(blocks[b], xb, yb)
+            for i in range(nb):
+                out[dofs[s0 + i]] = yb[i]
+        else:
+            for i in range(nb):
+                acc = 0.0
+                for j in range(nb):
+                    acc += blocks[b, i, j] * xb[j]
+                out[dofs[s0 + i]] = acc
+
+
 @njit(cache=True)
 def generalized_alpha_run(
     q, v, a, t0, dt, n_steps, rho_inf,
-    h_ptr, h_idx, h_val, a_inv,
+    h_ptr, h_idx, h_val, blk_start, blk_dofs, blk_inv,
     f_const, exc_dofs, exc_amp, exc_omega, exc_phase,
-    dof_a, dof_b, P, S, kinds, params, omegas,
+    dof_a, dof_b, P, S, kinds, params, omegas, dirs,
     rec_dofs, rec_every, rec_q, rec_v,
     newton_tol, newton_max, bound,
 ):
@@ -205,10 +300,11 @@ def generalized_alpha_run(
     rho_inf : float
         Spectral radius at infinite frequency, 0..1 (1: trapezoidal rule).
     h_ptr, h_idx, h_val : arrays
-        CSR form of the history operator ``H = [M, Ct, -alpha_f K] / (1 - alpha_f)``
-        (n, 3n), applied to ``[u; w; q0]`` (:func:`history_operator`).
-    a_inv : ndarray (n, n)
-        Inverse of the effective matrix ``A`` (:func:`effective_matrix`).
+        The history operator ``H = [M, Ct, -alpha_f K] / (1 - alpha_f)`` on one
+        sparse pattern (:func:`history_operator`), applied to ``(u, w, q0)``.
+    blk_start, blk_dofs, blk_inv : arrays
+        Inverse of the effective matrix ``A`` (:func:`effective_matrix`) by
+        blocks (:func:`block_inverse`).
     f_const : ndarray (n,)
         Constant load (gravity), N.
     exc_dofs, exc_amp, exc_omega, exc_phase :
@@ -218,7 +314,7 @@ def generalized_alpha_run(
         DOFs of the first and second body of each link coordinate (-1: ground).
     P, S : ndarray
         ``A^-1 B`` (n, 2L) and ``B^T A^-1 B`` (2L, 2L).
-    kinds, params, omegas : link table (see :mod:`rotorstudy.forces.links`).
+    kinds, params, omegas, dirs : link table (see :mod:`rotorstudy.forces.links`).
     rec_dofs : int64 array
         DOFs recorded every ``rec_every`` steps into ``rec_q`` and ``rec_v``.
     newton_tol : float
@@ -234,9 +330,29 @@ def generalized_alpha_run(
     step : int
         Steps completed.
     newton_total : int
-        Newton iterations, summed over all steps.
+        Newton updates (solves with the Newton matrix), summed over all steps.
     eps_peak : float
         Largest SFD eccentricity ratio met.
+    link_evaluations : int
+        Evaluations of all link forces, summed over all steps.
+    factorizations : int
+        LU factorizations of the Newton matrix.
+
+    Notes
+    -----
+    Newton on ``R(r) = r - r_lin - S g(r) = 0`` starts from
+    ``r_lin + S (2 g_n - g_(n-1))`` (the link forces extrapolated linearly; the
+    error of that guess is the extrapolation error times the small
+    compliance ``S``). The Newton matrix ``I + S dg/dr`` is factored only when
+    an update contracts the residual by less than 10x or needs the line
+    search, and is otherwise kept from step to step (a chord iteration).
+    The iteration stops after an update ``delta`` when ``|delta| < newton_tol``
+    or when the error it leaves, ``theta/(1 - theta) |delta|`` with ``theta``
+    the contraction last measured (at most ``CHECK_EVERY`` steps ago, floored
+    at ``THETA_MIN``), is below ``newton_tol`` (Hairer and Wanner, Solving
+    ODEs II, IV.8). Then no further evaluation is made: the forces are
+    corrected to first order, ``g += (kmat + cv dmat) delta``. Otherwise the
+    links are evaluated at the new point, which also measures ``theta``.
     """
     n = q.shape[0]
     m2 = dof_a.shape[0]
@@ -250,113 +366,155 @@ def generalized_alpha_run(
     inv1f = 1.0 / (1.0 - af)
     q_hat = np.empty(n)
     v_hat = np.empty(n)
-    uwq = np.empty(3 * n)
+    uwq = np.empty((n, 3))
     rhs = np.empty(n)
     q_lin = np.empty(n)
+    pg = np.empty(n)
+    xb = np.zeros(blk_inv.shape[1])
+    yb = np.zeros(blk_inv.shape[1])
     r_hat = np.empty(m2)
     rd_hat = np.empty(m2)
     r = np.empty(m2)
     rd = np.empty(m2)
     r_lin = np.empty(m2)
     g = np.zeros(m2)
+    g_prev = np.zeros(m2)
     res = np.empty(m2)
     delta = np.empty(m2)
     r_try = np.empty(m2)
     jac = np.empty((m2, m2))
     piv = np.zeros(m2, dtype=np.int64)
+    have_jac = False
+    theta = 0.5  # contraction of the Newton iteration, as last measured
+    since_check = CHECK_EVERY  # steps since it was measured
+    phase = np.zeros((nl, 2))
     kmat = np.zeros((nl, 2, 2))
     dmat = np.zeros((nl, 2, 2))
     n_rec = 0
     newton_total = 0
+    evaluations = 0
+    factorizations = 0
     eps_peak = 0.0
 
     _gather(q, dof_a, dof_b, r)
     _gather(v, dof_a, dof_b, rd)
-    eps_peak = link_forces(r, rd, t0, kinds, params, omegas, g, kmat, dmat)
+    link_phases(t0, kinds, params, omegas, phase)
+    eps_peak = link_forces(r, rd, phase, kinds, params, omegas, dirs, g, kmat, dmat)
     if eps_peak >= 1.0:
-        return 2, 0, 0, eps_peak
+        return SFD_CONTACT, 0, 0, eps_peak, 0, 0
+    for i in range(m2):
+        g_prev[i] = g[i]
 
     for step in range(n_steps):
         t_0 = t0 + step * dt
         t1 = t_0 + dt
         for i in range(n):
-            q_hat[i] = q[i] + dt * v[i] + dt * dt * (0.5 - beta) * a[i]
-            v_hat[i] = v[i] + dt * (1.0 - gamma) * a[i]
-            uwq[i] = (1.0 - am) * cq * q_hat[i] - am * a[i]
-            uwq[n + i] = (1.0 - af) * (cv * q_hat[i] - v_hat[i]) - af * v[i]
-            uwq[2 * n + i] = q[i]
-        _csr_matvec(h_ptr, h_idx, h_val, uwq, rhs)
+            qh = q[i] + dt * v[i] + dt * dt * (0.5 - beta) * a[i]
+            vh = v[i] + dt * (1.0 - gamma) * a[i]
+            q_hat[i] = qh
+            v_hat[i] = vh
+            uwq[i, 0] = (1.0 - am) * cq * qh - am * a[i]
+            uwq[i, 1] = (1.0 - af) * (cv * qh - vh) - af * v[i]
+            uwq[i, 2] = q[i]
+        _history_product(h_ptr, h_idx, h_val, uwq, rhs)
         _add_loads(rhs, af * inv1f, t_0, f_const, exc_dofs, exc_amp, exc_omega, exc_phase)
         _add_link_loads(rhs, af * inv1f, g, dof_a, dof_b)
         _add_loads(rhs, 1.0, t1, f_const, exc_dofs, exc_amp, exc_omega, exc_phase)
-        np.dot(a_inv, rhs, q_lin)
+        _block_solve(blk_start, blk_dofs, blk_inv, rhs, q_lin, xb, yb)
         _gather(q_lin, dof_a, dof_b, r_lin)
         _gather(q_hat, dof_a, dof_b, r_hat)
         _gather(v_hat, dof_a, dof_b, rd_hat)
+        link_phases(t1, kinds, params, omegas, phase)
 
-        # Newton with line search on R(r) = r - r_lin - S g(r, rd(r)) = 0, started
-        # from the second-order extrapolation r0 + dt rd0 + dt^2/2 ra0 = r_hat + beta dt^2 ra0
+        # predictor r_lin + S (2 g_n - g_(n-1)), then g_prev <- g_n
         for i in range(m2):
-            ra0 = (a[dof_a[i]] if dof_a[i] >= 0 else 0.0) - (a[dof_b[i]] if dof_b[i] >= 0 else 0.0)
-            r[i] = r_hat[i] + beta * dt * dt * ra0
-        res_norm, eps = _residual(r, r_hat, rd_hat, cv, r_lin, S, t1, kinds, params, omegas,
+            acc = r_lin[i]
+            for j in range(m2):
+                acc += S[i, j] * (2.0 * g[j] - g_prev[j])
+            r[i] = acc
+        for i in range(m2):
+            g_prev[i] = g[i]
+        res_norm, eps = _residual(r, r_hat, rd_hat, cv, r_lin, S, phase, kinds, params, omegas, dirs,
                                   g, kmat, dmat, rd, res)
+        evaluations += 1
         eps_peak = max(eps_peak, eps)
         status = _link_status(eps, res_norm)
         if status != OK:
-            return status, step, newton_total, eps_peak
+            return status, step, newton_total, eps_peak, evaluations, factorizations
         converged = res_norm == 0.0
-        refresh = True
+        fresh = False
         for it in range(newton_max):
             if converged:
                 break
-            if refresh:
-                # jac = I + S Kd, Kd = blockdiag(kmat + cv dmat)
-                for i in range(m2):
-                    for l in range(nl):
-                        for b in range(2):
-                            jac[i, 2 * l + b] = (
-                                S[i, 2 * l] * (kmat[l, 0, b] + cv * dmat[l, 0, b])
-                                + S[i, 2 * l + 1] * (kmat[l, 1, b] + cv * dmat[l, 1, b])
-                            )
-                    jac[i, i] += 1.0
-                _lu_factor(jac, piv)
-                refresh = False
+            if not have_jac:
+                _newton_matrix(S, kmat, dmat, cv, jac, piv)
+                factorizations += 1
+                have_jac = True
+                fresh = True
             for i in range(m2):
                 delta[i] = res[i]
             _lu_solve(jac, piv, delta)
+            newton_total += 1
+            worst = 0.0
+            for i in range(m2):
+                d = abs(delta[i])
+                if not d <= worst:
+                    worst = d
+            # converged when the update is below the tolerance, or when the error left
+            # after it, estimated from the measured contraction theta as
+            # theta / (1 - theta) |delta| (Hairer and Wanner's test), is; that estimate
+            # is trusted for CHECK_EVERY steps after the contraction was last measured
+            eta = theta / (1.0 - theta)
+            if worst < newton_tol or (since_check < CHECK_EVERY and eta * worst < newton_tol):
+                # step without another evaluation, forces to first order
+                for l in range(nl):
+                    dx = delta[2 * l]
+                    dy = delta[2 * l + 1]
+                    g[2 * l] += (kmat[l, 0, 0] + cv * dmat[l, 0, 0]) * dx + (kmat[l, 0, 1] + cv * dmat[l, 0, 1]) * dy
+                    g[2 * l + 1] += (kmat[l, 1, 0] + cv * dmat[l, 1, 0]) * dx + (kmat[l, 1, 1] + cv * dmat[l, 1, 1]) * dy
+                for i in range(m2):
+                    r[i] -= delta[i]
+                converged = True
+                break
             lam = 1.0
             for ls in range(12):
                 for i in range(m2):
                     r_try[i] = r[i] - lam * delta[i]
-                trial, eps = _residual(r_try, r_hat, rd_hat, cv, r_lin, S, t1, kinds, params, omegas,
+                trial, eps = _residual(r_try, r_hat, rd_hat, cv, r_lin, S, phase, kinds, params, omegas, dirs,
                                        g, kmat, dmat, rd, res)
-                if trial < res_norm or not trial > 0.0:
+                evaluations += 1
+                if trial < res_norm or not trial > 0.0 or not fresh:
                     break
                 lam *= 0.5
-            newton_total += 1
+            if not fresh and not trial < res_norm:
+                # a kept matrix that does not descend: back to r, refactor there
+                have_jac = False
+                res_norm, eps = _residual(r, r_hat, rd_hat, cv, r_lin, S, phase, kinds, params, omegas, dirs,
+                                          g, kmat, dmat, rd, res)
+                evaluations += 1
+                continue
             eps_peak = max(eps_peak, eps)
             status = _link_status(eps, trial)
             if status != OK:
-                return status, step, newton_total, eps_peak
-            # keep the Jacobian (chord step) while full steps contract well
-            refresh = lam < 1.0 or trial > 0.1 * res_norm
-            worst = 0.0
+                return status, step, newton_total, eps_peak, evaluations, factorizations
+            # refresh the matrix when the update contracts poorly or needed the line search
+            ratio = trial / res_norm
+            if lam < 1.0 or ratio > 0.1:
+                have_jac = False
+            if lam == 1.0:
+                theta = min(max(ratio, THETA_MIN), 0.5)
+                since_check = 0
             for i in range(m2):
-                d = abs(r_try[i] - r[i])
-                if d > worst:
-                    worst = d
                 r[i] = r_try[i]
             res_norm = trial
-            # a short step only counts as convergence if it was a full Newton step:
-            # a step cut short by the line search says nothing about the residual
-            if res_norm < newton_tol or (worst < newton_tol and lam == 1.0):
+            if res_norm < newton_tol:
                 converged = True
         if not converged:
-            return 4, step, newton_total, eps_peak
+            return NEWTON_FAILED, step, newton_total, eps_peak, evaluations, factorizations
+        since_check += 1
 
         # full state update: q1 = q_lin + P g1 (dense product through BLAS)
-        pg = P @ g
+        np.dot(P, g, pg)
         for i in range(n):
             acc = q_lin[i] + pg[i]
             q[i] = acc
@@ -364,10 +522,11 @@ def generalized_alpha_run(
             v[i] = v_hat[i] + dt * gamma * a[i]
         for i in range(m2):
             if not abs(r[i]) <= bound[i]:
-                return 3 if np.isfinite(r[i]) else 1, step + 1, newton_total, eps_peak
+                return (BOUND_EXCEEDED if np.isfinite(r[i]) else NONFINITE), step + 1, newton_total, eps_peak, \
+                    evaluations, factorizations
         if rec_every > 0 and (step + 1) % rec_every == 0 and n_rec < rec_q.shape[0]:
             for k in range(rec_dofs.shape[0]):
                 rec_q[n_rec, k] = q[rec_dofs[k]]
                 rec_v[n_rec, k] = v[rec_dofs[k]]
             n_rec += 1
-    return 0, n_steps, newton_total, eps_peak
+    return OK, n_steps, newton_total, eps_peak, evaluations, factorizations

@@ -68,15 +68,17 @@ def advance(system: System, state: State, n_steps: int, rec_dofs=None) -> tuple:
     n_rec = n_steps if rec_dofs is not None else 0
     rec_q = np.zeros((n_rec, len(rec_idx)))
     rec_v = np.zeros((n_rec, len(rec_idx)))
-    status, done, newton, eps_peak = generalized_alpha_run(
+    L = system.links
+    status, done, newton, eps_peak, evaluations, factorizations = generalized_alpha_run(
         state.q, state.v, state.a, state.t, system.dt, int(n_steps), sa["rho_inf"],
-        sa["h_ptr"], sa["h_idx"], sa["h_val"], sa["a_inv"],
+        sa["h_ptr"], sa["h_idx"], sa["h_val"], sa["blk_start"], sa["blk_dofs"], sa["blk_inv"],
         system.assembly.f_gravity, system.exc_dofs, system.exc_amp, system.exc_omega, system.exc_phase,
-        system.links.dof_a, system.links.dof_b, sa["P"], sa["S"],
-        system.links.kinds, system.links.params, system.omegas,
+        L.dof_a, L.dof_b, sa["P"], sa["S"], L.kinds, L.params, system.omegas, L.dirs,
         rec_idx, 1 if rec_dofs is not None else 0, rec_q, rec_v,
-        float(integ["newton_tol"]), int(integ["newton_max"]), system.links.bound,
+        float(integ["newton_tol"]), int(integ["newton_max"]), L.bound,
     )
+    system.run_stats = dict(steps=int(done), newton_updates=int(newton), link_evaluations=int(evaluations),
+                            factorizations=int(factorizations))
     if status == OK and eps_peak >= float(integ["sfd_eps_limit"]):
         status = SFD_CONTACT
     if status != OK:

@@ -15,9 +15,9 @@ from ..analysis.signals import common_period_revolutions
 from ..engine.assembly import Assembly, assemble
 from ..engine.modal import spool_speeds
 from ..engine.model import Engine, load_engine
-from ..forces.links import BEARING, N_PARAMS, RUB, SFD, link_forces
+from ..forces.links import BEARING, N_PARAMS, RUB, SFD, direction_table, link_forces_at, link_row
 from .case import Case, CaseError
-from .generalized_alpha import effective_matrix, history_operator
+from .generalized_alpha import block_inverse, effective_matrix, history_operator
 
 
 class SimulationError(RuntimeError):
@@ -32,6 +32,7 @@ class LinkTable:
     dof_a: np.ndarray  # (2L,)
     dof_b: np.ndarray  # (2L,)
     bound: np.ndarray  # (2L,)
+    dirs: np.ndarray  # (L, n_max, 2) element directions
 
     @property
     def n(self) -> int:
@@ -58,6 +59,7 @@ class System:
     dt: float = 0.0
     steps_per_revolution: int = 0
     step_arrays: dict = field(default_factory=dict, repr=False)
+    run_stats: dict = field(default_factory=dict, repr=False)  # counters of the last advance()
 
     @property
     def n(self) -> int:
@@ -78,7 +80,8 @@ class System:
         g = np.zeros(2 * nl)
         kmat = np.zeros((nl, 2, 2))
         dmat = np.zeros((nl, 2, 2))
-        eps = link_forces(r, rd, t, self.links.kinds, self.links.params, self.omegas, g, kmat, dmat)
+        L = self.links
+        eps = link_forces_at(r, rd, t, L.kinds, L.params, self.omegas, L.dirs, np.zeros((nl, 2)), g, kmat, dmat)
         return g, kmat, dmat, eps
 
     def acceleration(self, q: np.ndarray, v: np.ndarray, t: float) -> np.ndarray:
@@ -109,9 +112,7 @@ def _link_table(engine: Engine, assembly: Assembly, case: Case) -> LinkTable:
     def add(name, kind, par, node_a, node_b, lim):
         names.append(name)
         kinds.append(kind)
-        row = np.zeros(N_PARAMS)
-        row[: len(par)] = par
-        params.append(row)
+        params.append(link_row(kind, par))
         for d in ("x", "y"):
             da.append(dofs.index(node_a, d))
             db.append(dofs.index(node_b, d) if node_b is not None else -1)
@@ -139,13 +140,16 @@ def _link_table(engine: Engine, assembly: Assembly, case: Case) -> LinkTable:
             add(r.name, RUB,
                 [r.n_blades, r.k_c, r.friction, r.gap, r.depth, r.angle, r.half_width, spool_index[r.spool]],
                 r.disk, r.casing, bf * (r.gap + r.depth + 1e-6))
+    kinds = np.array(kinds, dtype=np.int64)
+    params = np.array(params, dtype=float).reshape(-1, N_PARAMS)
     return LinkTable(
         names=names,
-        kinds=np.array(kinds, dtype=np.int64),
-        params=np.array(params, dtype=float).reshape(-1, N_PARAMS),
+        kinds=kinds,
+        params=params,
         dof_a=np.array(da, dtype=np.int64),
         dof_b=np.array(db, dtype=np.int64),
         bound=np.array(bound, dtype=float),
+        dirs=direction_table(kinds, params),
     )
 
 
@@ -230,12 +234,14 @@ def set_time_step(system: System, steps_per_revolution: int) -> None:
     dt = period / steps_per_revolution
     a = system.assembly
     rho_inf = float(system.case.integration["rho_inf"])
-    a_inv = np.linalg.inv(effective_matrix(a.K, system.Ct, a.M, dt, rho_inf))
-    P = a_inv @ system.B
-    h = history_operator(a.K, system.Ct, a.M, rho_inf)
-    arrays = dict(a_inv=np.ascontiguousarray(a_inv), P=np.ascontiguousarray(P),
-                  S=np.ascontiguousarray(system.B.T @ P), rho_inf=rho_inf,
-                  h_ptr=h.indptr.astype(np.int64), h_idx=h.indices.astype(np.int64), h_val=h.data)
+    blk_start, blk_dofs, blk_inv = block_inverse(effective_matrix(a.K, system.Ct, a.M, dt, rho_inf))
+    P = np.zeros_like(system.B)
+    for b in range(len(blk_start) - 1):
+        idx = blk_dofs[blk_start[b]:blk_start[b + 1]]
+        P[idx] = blk_inv[b, : len(idx), : len(idx)] @ system.B[idx]
+    h_ptr, h_idx, h_val = history_operator(a.K, system.Ct, a.M, rho_inf)
+    arrays = dict(blk_start=blk_start, blk_dofs=blk_dofs, blk_inv=blk_inv, P=np.ascontiguousarray(P),
+                  S=np.ascontiguousarray(system.B.T @ P), rho_inf=rho_inf, h_ptr=h_ptr, h_idx=h_idx, h_val=h_val)
     system.dt = dt
     system.steps_per_revolution = steps_per_revolution
     system.step_arrays = arrays
