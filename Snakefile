@@ -1,7 +1,13 @@
 # rotorstudy: the paper's Sections 3-4 from config/config.yaml.
 #   snakemake -j2                      everything (figures, tables, gathered sweeps)
 #   snakemake results/figures/fig16a.png   one figure and what it needs
+import os
 from pathlib import Path
+
+# one BLAS thread per job: the jobs' matrix-vector products are small, and idle
+# OpenBLAS threads spin on the core the other job needs
+for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(var, "1")
 
 report: "workflow/report/workflow.rst"
 

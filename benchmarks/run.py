@@ -10,6 +10,9 @@ from __future__ import annotations
 import argparse
 import json
 import os
+
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):  # before numpy is imported
+    os.environ.setdefault(_var, "1")
 import platform
 import subprocess
 import sys

@@ -1,4 +1,6 @@
 """Package-level behaviour: the Numba cache location."""
+
+
 def test_numba_cache_is_keyed_on_every_source_file(tmp_path):
     # numba only notices edits of a cached function's own file; the cache directory
     # follows the hash of all sources, so an edited kernel cannot run stale in its callers

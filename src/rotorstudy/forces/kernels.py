@@ -34,42 +34,68 @@ def _stiffness_factor(d, exponent):
 
 @njit(cache=True)
 def element_directions(n):
-    """``(cos, sin)`` of ``2 pi j / n`` for ``j = 0 .. n-1``, shape (n, 2)."""
-    out = np.empty((n, 2))
+    """Table of the element directions ``2 pi j / n`` (``j = 0 .. n-1``) in the cage
+    (or blade) frame: columns ``cos, sin, cos^2, cos sin, sin^2``, shape (n, 5)."""
+    out = np.empty((n, 5))
     for j in range(n):
-        out[j, 0] = math.cos(TWO_PI * j / n)
-        out[j, 1] = math.sin(TWO_PI * j / n)
+        c = math.cos(TWO_PI * j / n)
+        s = math.sin(TWO_PI * j / n)
+        out[j, 0] = c
+        out[j, 1] = s
+        out[j, 2] = c * c
+        out[j, 3] = c * s
+        out[j, 4] = s * s
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def _to_fixed_frame(c0, s0, fx, fy, kxx, kxy, kyx, kyy):
+    """Force and stiffness from the frame turned by ``(c0, s0)`` back to the fixed frame:
+    ``R f`` and ``R K R^T``."""
+    gx = c0 * fx - s0 * fy
+    gy = s0 * fx + c0 * fy
+    # R K
+    axx = c0 * kxx - s0 * kyx
+    axy = c0 * kxy - s0 * kyy
+    ayx = s0 * kxx + c0 * kyx
+    ayy = s0 * kxy + c0 * kyy
+    # (R K) R^T
+    return (gx, gy, axx * c0 - axy * s0, axx * s0 + axy * c0, ayx * c0 - ayy * s0, ayx * s0 + ayy * c0)
+
+
+@njit(cache=True, _nrt=False)
 def bearing_at_phase(x, y, c0, s0, dirs, row, n_rolling, c_b, clearance, exponent):
     """:func:`bearing_kernel` with the first element's direction ``(c0, s0)`` given.
 
-    Element ``j`` points along ``(c0, s0)`` turned by ``dirs[row, j]`` (angle
-    addition with a precomputed table: no trig call, and no serial recurrence
-    that would chain the elements' latencies). The table and its row are
-    passed, not a slice of it: a slice is a new array object per call.
+    The sums run in the cage frame (turned by the cage angle), where element
+    ``j`` lies along the fixed table ``dirs[row, j]``
+    (:func:`element_directions`): its deflection is ``X C_j + Y S_j - clearance``
+    with ``(X, Y)`` the displacement in that frame, two multiply-adds and no
+    trig call per element; the totals are turned back once. The table and
+    its row are passed, not a slice of it: a slice is a new array object per call.
     """
+    cx = c0 * x + s0 * y  # displacement in the cage frame
+    cy = c0 * y - s0 * x
+    table = dirs[row]  # a view: no reference counting here (_nrt=False), plain indices below
     fx = 0.0
     fy = 0.0
     kxx = 0.0
     kxy = 0.0
     kyy = 0.0
     for j in range(n_rolling):
-        c = c0 * dirs[row, j, 0] - s0 * dirs[row, j, 1]
-        s = s0 * dirs[row, j, 0] + c0 * dirs[row, j, 1]
-        d = x * c + y * s - clearance
+        e = table[j]
+        d = cx * e[0] + cy * e[1] - clearance
         if d > 0.0:
             h = c_b * _stiffness_factor(d, exponent)
             p = h * d
-            fx -= p * c
-            fy -= p * s
+            fx -= p * e[0]
+            fy -= p * e[1]
             k = exponent * h
-            kxx += k * c * c
-            kxy += k * c * s
-            kyy += k * s * s
-    return fx, fy, kxx, kxy, kyy
+            kxx += k * e[2]
+            kxy += k * e[3]
+            kyy += k * e[4]
+    gx, gy, axx, axy, ayx, ayy = _to_fixed_frame(c0, s0, fx, fy, kxx, kxy, kxy, kyy)
+    return gx, gy, axx, axy, ayy
 
 
 @njit(cache=True)
@@ -100,7 +126,7 @@ def bearing_kernel(x, y, cage_angle, n_rolling, c_b, clearance, exponent):
 
     The integrator calls :func:`bearing_at_phase` with a stored direction table.
     """
-    dirs = element_directions(n_rolling).reshape(1, n_rolling, 2)
+    dirs = element_directions(n_rolling).reshape(1, n_rolling, 5)
     return bearing_at_phase(x, y, math.cos(cage_angle), math.sin(cage_angle), dirs, 0,
                             n_rolling, c_b, clearance, exponent)
 
@@ -154,10 +180,14 @@ def _integrals_from_g1(eps, ca, sa, cb, sb, g1):
     ``w = 1 - eps cos`` gives ``I_cc = (G3 - 2 G2 + G1)/eps^2``, ``I_ss = G3 - I_cc``,
     and ``I_cs`` has the antiderivative ``(1/w - 1/(2 w^2))/eps^2``.
     """
-    is2 = 1.0 / (1.0 - eps * eps)
-    iwa = 1.0 / (1.0 - eps * ca)
-    iwb = 1.0 / (1.0 - eps * cb)
-    ie2 = 1.0 / (eps * eps)
+    return _integrals_from_reciprocals(eps, sa, sb, g1, 1.0 / (1.0 - eps * eps), 1.0 / (1.0 - eps * ca),
+                                       1.0 / (1.0 - eps * cb), 1.0 / (eps * eps))
+
+
+@njit(cache=True)
+def _integrals_from_reciprocals(eps, sa, sb, g1, is2, iwa, iwb, ie2):
+    """:func:`_integrals_from_g1` with ``1/(1 - eps^2)``, ``1/w(a)``, ``1/w(b)`` and
+    ``1/eps^2`` given."""
     g2 = (eps * (sb * iwb - sa * iwa) + g1) * is2
     g3 = (0.5 * eps * (sb * iwb * iwb - sa * iwa * iwa) + 1.5 * g2 - 0.5 * g1) * is2
     icc = (g3 - 2.0 * g2 + g1) * ie2
@@ -201,8 +231,15 @@ def half_film_integrals(eps, crel, srel):
     if eps < 0.05:
         return _sommerfeld_series(eps, ca, sa, cb, sb, math.pi)
     root = math.sqrt(1.0 - eps * eps)
-    g1 = 2.0 / root * math.atan2(root, eps * sa)
-    return _integrals_from_g1(eps, ca, sa, cb, sb, g1)
+    # the four reciprocals from one division: w(a) w(b) = 1 - eps^2 srel^2
+    wa = 1.0 - eps * ca
+    wb = 1.0 - eps * cb
+    e2 = eps * eps
+    y = 1.0 / (root * e2 * wa * wb)
+    ir = e2 * wa * wb * y  # 1 / root
+    g1 = 2.0 * ir * (0.5 * math.pi - math.atan(eps * sa * ir))  # atan2(root, eps sa), root > 0
+    d = e2 * root * y  # 1 / (wa wb)
+    return _integrals_from_reciprocals(eps, sa, sb, g1, ir * ir, wb * d, wa * d, wa * wb * root * y)
 
 
 @njit(cache=True)
@@ -264,14 +301,23 @@ def sfd_kernel(x, y, vx, vy, mu, radius, length, clearance):
 @njit(cache=True)
 def sfd_film(x, y, vx, vy, scale, inv_clearance):
     """:func:`sfd_kernel` with ``scale = mu R L^3 / C^3`` (N s/m) and ``1/C`` (1/m) given."""
-    r, cphi, sphi = _polar(x, y)
+    r2 = x * x + y * y
+    v2 = vx * vx + vy * vy
+    if r2 > 1e-290 and v2 > 1e-290:  # both unit vectors from one division
+        r = math.sqrt(r2)
+        v = math.sqrt(v2)
+        z = 1.0 / (r * v)
+        cphi, sphi = x * v * z, y * v * z
+        cpsi, spsi = vx * r * z, vy * r * z
+    else:
+        r, cphi, sphi = _polar(x, y)
+        v, cpsi, spsi = _polar(vx, vy)
+        if v == 0.0:  # no squeeze: take the half a forward whirl would press
+            cpsi, spsi = -sphi, cphi
     eps = r * inv_clearance
     if eps >= 1.0:
         nan = math.nan
         return nan, nan, nan, nan, nan, eps
-    v, cpsi, spsi = _polar(vx, vy)
-    if v == 0.0:  # no squeeze: take the half a forward whirl would press
-        cpsi, spsi = -sphi, cphi
     # velocity direction relative to the eccentricity direction
     crel = cpsi * cphi + spsi * sphi
     srel = spsi * cphi - cpsi * sphi
@@ -288,12 +334,20 @@ def sfd_film(x, y, vx, vy, scale, inv_clearance):
     return fx, fy, dxx, dxy, dyy, eps
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def rub_at_phase(x, y, c0, s0, dirs, row, n_blades, k_c, friction, gap, depth, half_width,
                  c_zone, s_zone, cos_half_width, spin_sign):
     """:func:`rub_kernel` with the first blade's direction ``(c0, s0)`` given (blade
-    ``j`` turned from it by ``dirs[row, j]``), the deformation centre as ``(c_zone, s_zone) = (cos, sin)(angle)`` and
-    ``cos_half_width = cos(half_width)``."""
+    ``j`` turned from it by ``dirs[row, j]``), the deformation centre as
+    ``(c_zone, s_zone) = (cos, sin)(angle)`` and ``cos_half_width = cos(half_width)``.
+
+    As in :func:`bearing_at_phase` the sums run in the frame of the first
+    blade and are turned back once.
+    """
+    cx = c0 * x + s0 * y  # displacement in the blade frame
+    cy = c0 * y - s0 * x
+    zx = c0 * c_zone + s0 * s_zone  # deformation centre in the blade frame
+    zy = c0 * s_zone - s0 * c_zone
     fs = friction * spin_sign
     fx = 0.0
     fy = 0.0
@@ -301,16 +355,17 @@ def rub_at_phase(x, y, c0, s0, dirs, row, n_blades, k_c, friction, gap, depth, h
     kxy = 0.0
     kyx = 0.0
     kyy = 0.0
+    table = dirs[row]
     for j in range(n_blades):
-        c = c0 * dirs[row, j, 0] - s0 * dirs[row, j, 1]
-        s = s0 * dirs[row, j, 0] + c0 * dirs[row, j, 1]
+        c = table[j, 0]
+        s = table[j, 1]
         g = gap
         if depth > 0.0:
-            dot = c * c_zone + s * s_zone
+            dot = c * zx + s * zy
             if dot >= cos_half_width:
-                dt = math.atan2(s * c_zone - c * s_zone, dot)
+                dt = math.atan2(s * zx - c * zy, dot)
                 g = gap - depth * (0.5 + 0.5 * math.cos(math.pi * dt / half_width))
-        p = x * c + y * s - g
+        p = cx * c + cy * s - g
         if p > 0.0:
             ux = c - fs * s
             uy = s + fs * c
@@ -321,7 +376,7 @@ def rub_at_phase(x, y, c0, s0, dirs, row, n_blades, k_c, friction, gap, depth, h
             kxy += k_c * ux * s
             kyx += k_c * uy * c
             kyy += k_c * uy * s
-    return fx, fy, kxx, kxy, kyx, kyy
+    return _to_fixed_frame(c0, s0, fx, fy, kxx, kxy, kyx, kyy)
 
 
 @njit(cache=True)
@@ -345,6 +400,6 @@ def rub_kernel(x, y, blade_angle, n_blades, k_c, friction, gap, depth, angle, ha
 
     The integrator calls :func:`rub_at_phase` with stored tables and constants.
     """
-    dirs = element_directions(n_blades).reshape(1, n_blades, 2)
+    dirs = element_directions(n_blades).reshape(1, n_blades, 5)
     return rub_at_phase(x, y, math.cos(blade_angle), math.sin(blade_angle), dirs, 0, n_blades, k_c, friction, gap, depth, half_width, math.cos(angle), math.sin(angle),
                         math.cos(half_width), spin_sign)

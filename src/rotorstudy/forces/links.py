@@ -10,8 +10,10 @@ A *link table* is plain arrays:
     rub: ``n_blades, k_c, friction, gap, depth, angle, half_width, spool, x0, y0,
     cos(angle), sin(angle), cos(half_width)``
     (``x0, y0``: the disk-casing position the gap is measured from, m)
+    all: column ``PHASE_SOURCE`` (13), set by :func:`share_phases`
 ``dirs[l, j, :]`` (built by :func:`direction_table`)
-    ``(cos, sin)(2 pi j / n)`` of rolling element or blade ``j``.
+    ``cos, sin, cos^2, cos sin, sin^2`` of ``2 pi j / n``: rolling element or
+    blade ``j`` in the frame of the first one.
 
 The relative coordinate of link ``l`` is ``r[2l:2l+2]`` (first body minus
 second body) and its velocity ``rd[2l:2l+2]``; ``omegas[s]`` is the spin
@@ -33,7 +35,8 @@ from .kernels import bearing_at_phase, element_directions, rub_at_phase, sfd_fil
 BEARING = 0
 SFD = 1
 RUB = 2
-N_PARAMS = 13
+N_PARAMS = 14
+PHASE_SOURCE = 13  # params column: the link whose phase this link shares
 
 
 def link_row(kind: int, values) -> np.ndarray:
@@ -48,24 +51,38 @@ def link_row(kind: int, values) -> np.ndarray:
     return row
 
 
+def share_phases(kinds: np.ndarray, params: np.ndarray) -> None:
+    """Fill ``params[:, PHASE_SOURCE]``: each bearing or rub points to the first link
+    turning at the same angle (same kind, element count, spool and, for bearings,
+    cage ratio), itself if none comes before it."""
+    def key(l):
+        p = params[l]
+        return (int(kinds[l]), p[0], p[4], p[5]) if kinds[l] == BEARING else (int(kinds[l]), p[0], p[7])
+
+    first = {}
+    for l in range(len(kinds)):
+        params[l, PHASE_SOURCE] = first.setdefault(key(l), l) if kinds[l] in (BEARING, RUB) else l
+
+
 def direction_table(kinds: np.ndarray, params: np.ndarray) -> np.ndarray:
-    """``dirs[l, j] = (cos, sin)(2 pi j / n_l)`` for the bearings and rubs, shape (L, n_max, 2)."""
+    """``dirs[l, j]``: :func:`element_directions` of each bearing and rub, shape (L, n_max, 5)."""
     counts = [int(p[0]) if k in (BEARING, RUB) else 0 for k, p in zip(kinds, params)]
-    dirs = np.zeros((len(counts), max(counts, default=0) or 1, 2))
+    dirs = np.zeros((len(counts), max(counts, default=0) or 1, 5))
     for l, n in enumerate(counts):
         if n:
             dirs[l, :n] = element_directions(n)
     return dirs
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def link_phases(t, kinds, params, omegas, phase):
     """Direction ``phase[l] = (cos, sin)`` of each link's first rolling element or blade at ``t``.
 
     Bearing: cage angle ``cage_ratio * omega * t``; rub: ``2 pi / N + omega t``
     (blade ``i`` of ``1..N`` at ``2 pi i / N + omega t``). SFDs have none.
     Links at the same angle (bearings of one spool with one cage ratio)
-    share one ``cos``/``sin`` evaluation.
+    share one ``cos``/``sin`` evaluation: ``params[l, PHASE_SOURCE]`` names the
+    first link of its angle (:func:`share_phases`).
     """
     for l in range(kinds.shape[0]):
         if kinds[l] == BEARING:
@@ -76,23 +93,16 @@ def link_phases(t, kinds, params, omegas, phase):
             phase[l, 0] = 1.0
             phase[l, 1] = 0.0
             continue
-        same = -1
-        for m in range(l):
-            if kinds[m] == kinds[l] and params[m, 0] == params[l, 0] and (
-                (kinds[l] == BEARING and params[m, 4] == params[l, 4] and params[m, 5] == params[l, 5])
-                or (kinds[l] == RUB and params[m, 7] == params[l, 7])
-            ):
-                same = m
-                break
-        if same >= 0:
-            phase[l, 0] = phase[same, 0]
-            phase[l, 1] = phase[same, 1]
+        src = int(params[l, PHASE_SOURCE])
+        if src != l:
+            phase[l, 0] = phase[src, 0]
+            phase[l, 1] = phase[src, 1]
         else:
             phase[l, 0] = math.cos(ang)
             phase[l, 1] = math.sin(ang)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def link_forces(r, rd, phase, kinds, params, omegas, dirs, g, kmat, dmat):
     """Forces of all links and their derivatives.
 
@@ -106,7 +116,7 @@ def link_forces(r, rd, phase, kinds, params, omegas, dirs, g, kmat, dmat):
     params : float array (L, N_PARAMS)
     omegas : float array
         Spool speeds, rad/s (their signs set the rubs' friction sense).
-    dirs : float array (L, n_max, 2)
+    dirs : float array (L, n_max, 5)
         Element direction table (:func:`direction_table`).
     g : ndarray (2 L,), out
         Force on the first body of each link, N.
@@ -160,7 +170,7 @@ def link_forces(r, rd, phase, kinds, params, omegas, dirs, g, kmat, dmat):
     return eps_max
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def link_forces_at(r, rd, t, kinds, params, omegas, dirs, phase, g, kmat, dmat):
     """One evaluation at time ``t``: :func:`link_phases` then :func:`link_forces`."""
     link_phases(t, kinds, params, omegas, phase)

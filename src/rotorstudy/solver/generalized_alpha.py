@@ -48,7 +48,7 @@ BOUND_EXCEEDED = 3
 NEWTON_FAILED = 4
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def _gather(q, dof_a, dof_b, out):
     """Relative coordinates ``q[dof_a] - q[dof_b]`` (index -1 means ground)."""
     for i in range(out.shape[0]):
@@ -58,16 +58,21 @@ def _gather(q, dof_a, dof_b, out):
         out[i] = v
 
 
-@njit(cache=True)
-def _lu_factor(a, piv):
-    """In-place LU with partial pivoting of a small dense matrix."""
+@njit(cache=True, fastmath={"contract"}, _nrt=False)
+def _lu_factor(a, piv, work):
+    """In-place LU with partial pivoting of a small dense matrix (``work``: length n).
+
+    The pivot row is copied to ``work`` and the rows are updated through
+    views, so that the inner loops are unit-stride and free of aliasing.
+    """
     n = a.shape[0]
     for k in range(n):
         p = k
         big = abs(a[k, k])
         for i in range(k + 1, n):
-            if abs(a[i, k]) > big:
-                big = abs(a[i, k])
+            v = abs(a[i, k])
+            if v > big:
+                big = v
                 p = i
         piv[k] = p
         if p != k:
@@ -79,15 +84,20 @@ def _lu_factor(a, piv):
         if d == 0.0:
             continue
         inv = 1.0 / d
+        m = n - k - 1
+        for jj in range(m):
+            work[jj] = a[k, k + 1 + jj]
         for i in range(k + 1, n):
             f = a[i, k] * inv
             a[i, k] = f
-            for j in range(k + 1, n):
-                a[i, j] -= f * a[k, j]
+            row = a[i, k + 1:]
+            for jj in range(m):
+                row[jj] -= f * work[jj]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath={"reassoc", "contract"}, _nrt=False)
 def _lu_solve(a, piv, b):
+    """Solve in place with the factors of :func:`_lu_factor`."""
     n = a.shape[0]
     for k in range(n):
         p = piv[k]
@@ -96,18 +106,41 @@ def _lu_solve(a, piv, b):
             b[k] = b[p]
             b[p] = tmp
     for i in range(n):
-        acc = b[i]
+        row = a[i]
+        acc = 0.0
         for j in range(i):
-            acc -= a[i, j] * b[j]
-        b[i] = acc
+            acc += row[j] * b[j]
+        b[i] -= acc
     for i in range(n - 1, -1, -1):
-        acc = b[i]
+        row = a[i]
+        acc = 0.0
         for j in range(i + 1, n):
-            acc -= a[i, j] * b[j]
-        b[i] = acc / a[i, i]
+            acc += row[j] * b[j]
+        b[i] = (b[i] - acc) / row[i]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath={"reassoc", "contract"}, _nrt=False)
+def _residual_sum(r, r_lin, S, g, res):
+    """``res = r - r_lin - S g``; returns max ``|res|`` (inf if any is not finite)."""
+    m2 = r.shape[0]
+    norm = 0.0
+    nan = False
+    for i in range(m2):
+        row = S[i]
+        acc = 0.0
+        for j in range(m2):
+            acc += row[j] * g[j]
+        v = r[i] - r_lin[i] - acc
+        res[i] = v
+        av = abs(v)
+        if av > norm:
+            norm = av
+        elif not av <= norm:
+            nan = True
+    return np.inf if nan else norm
+
+
+@njit(cache=True)
 def _link_status(eps, residual_norm):
     """``SFD_CONTACT`` if an SFD ring touched its housing, ``NONFINITE`` if the residual is not finite."""
     if eps >= 1.0:
@@ -117,7 +150,7 @@ def _link_status(eps, residual_norm):
     return OK
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def _residual(r, r_hat, rd_hat, cv, r_lin, S, phase, kinds, params, omegas, dirs, g, kmat, dmat, rd, res):
     """Evaluate the links at ``r`` and ``R(r) = r - r_lin - S g``; returns (max |R|, eps).
 
@@ -127,19 +160,24 @@ def _residual(r, r_hat, rd_hat, cv, r_lin, S, phase, kinds, params, omegas, dirs
     for i in range(m2):
         rd[i] = rd_hat[i] + cv * (r[i] - r_hat[i])
     eps = link_forces(r, rd, phase, kinds, params, omegas, dirs, g, kmat, dmat)
-    norm = 0.0
-    for i in range(m2):
-        acc = r[i] - r_lin[i]
-        for j in range(m2):
-            acc -= S[i, j] * g[j]
-        res[i] = acc
-        if not abs(acc) <= norm:
-            norm = abs(acc) if np.isfinite(acc) else np.inf
+    norm = _residual_sum(r, r_lin, S, g, res)
     return norm, eps
 
 
-@njit(cache=True)
-def _newton_matrix(S, kmat, dmat, cv, jac, piv):
+@njit(cache=True, fastmath={"reassoc", "contract"}, _nrt=False)
+def _affine_product(b, S, x, out):
+    """``out = b + S x`` for a small dense ``S``."""
+    m = b.shape[0]
+    for i in range(m):
+        row = S[i]
+        acc = 0.0
+        for j in range(x.shape[0]):
+            acc += row[j] * x[j]
+        out[i] = b[i] + acc
+
+
+@njit(cache=True, _nrt=False)
+def _newton_matrix(S, kmat, dmat, cv, jac, piv, work):
     """Factor ``J = dR/dr = I + S blockdiag(kmat + cv dmat)`` in place into ``jac``."""
     m2 = S.shape[0]
     for i in range(m2):
@@ -150,7 +188,7 @@ def _newton_matrix(S, kmat, dmat, cv, jac, piv):
                     + S[i, 2 * l + 1] * (kmat[l, 1, b] + cv * dmat[l, 1, b])
                 )
         jac[i, i] += 1.0
-    _lu_factor(jac, piv)
+    _lu_factor(jac, piv, work)
 
 
 def alpha_parameters(rho_inf):
@@ -168,52 +206,70 @@ def effective_matrix(K, Ct, M, dt, rho_inf):
     return K + gamma / (beta * dt) * Ct + (1.0 - am) / ((1.0 - af) * beta * dt * dt) * M
 
 
-def history_operator(K, Ct, M, rho_inf):
-    """The step's right-hand side ``[M u + Ct w - alpha_f K q0] / (1 - alpha_f)`` as one
-    sparse pattern with three values per entry.
+def history_operator(K, Ct, M, dt, rho_inf):
+    """``M``, ``Ct`` and ``A`` on one sparse pattern, for the step's right-hand side.
+
+    With ``K q0 = A q0 - c_v Ct q0 - c_m M q0`` (``A = K + c_v Ct + c_m M``,
+    :func:`effective_matrix`) the history ``[M u + Ct w - alpha_f K q0] / (1 - alpha_f)``
+    becomes ``[M (u + alpha_f c_m q0) + Ct (w + alpha_f c_v q0) - alpha_f A q0] / (1 - alpha_f)``,
+    and ``A q0`` is known from the step before (``A q1 = rhs + B g1``): two
+    sparse products per step instead of three.
 
     Returns
     -------
-    (indptr, indices, values)
+    (indptr, indices, values, a_values)
         CSR arrays of the union of the patterns of ``M``, ``Ct`` and ``K``;
-        ``values[j] = (M, Ct, -alpha_f K)[i, indices[j]] / (1 - alpha_f)``, shape (nnz, 3),
-        applied by :func:`_history_product` to the columns ``(u, w, q0)``.
+        ``values[j] = (M / (1 - alpha_f), Ct / (1 - alpha_f))[i, indices[j]]``, shape (nnz, 2),
+        and ``a_values[j] = A[i, indices[j]]``.
     """
     import scipy.sparse as sp
 
     am, af, gamma, beta = alpha_parameters(rho_inf)
-    blocks = [sp.csr_matrix(M), sp.csr_matrix(Ct), sp.csr_matrix(-af * K)]
-    pattern = (abs(blocks[0]) + abs(blocks[1]) + abs(blocks[2])).tocsr()
+    A = effective_matrix(K, Ct, M, dt, rho_inf)
+    blocks = [sp.csr_matrix(M) / (1.0 - af), sp.csr_matrix(Ct) / (1.0 - af), sp.csr_matrix(A)]
+    pattern = (abs(sp.csr_matrix(M)) + abs(sp.csr_matrix(Ct)) + abs(sp.csr_matrix(K))).tocsr()
     pattern.sort_indices()
     rows = np.repeat(np.arange(pattern.shape[0]), np.diff(pattern.indptr))
-    values = np.stack([np.asarray(b[rows, pattern.indices]).ravel() for b in blocks], axis=1) / (1.0 - af)
-    return pattern.indptr.astype(np.int64), pattern.indices.astype(np.int64), np.ascontiguousarray(values)
+    values = np.stack([np.asarray(b[rows, pattern.indices]).ravel() for b in blocks], axis=1)
+    # unsigned column indices: Numba adds no negative-index wraparound to the gathers
+    return (pattern.indptr.astype(np.int64), pattern.indices.astype(np.uint64),
+            np.ascontiguousarray(values[:, :2]), np.ascontiguousarray(values[:, 2]))
 
 
-@njit(cache=True, inline="always")
-def _history_product(indptr, indices, values, uwq, out):
-    """``out = H [u, w, q0]`` with ``uwq[:, 0:3] = (u, w, q0)`` (see :func:`history_operator`)."""
+@njit(cache=True, _nrt=False)
+def _history_product(indptr, indices, values, uw, aq, c_aq, f_const, c_f, out):
+    """``out = [M u' + Ct w'] / (1 - alpha_f) - c_aq A q0 + c_f f_const`` with the first two
+    columns of :func:`history_operator`'s values applied to ``uw = (u', w')``."""
+    for i in range(out.shape[0]):
+        acc_m = 0.0  # two accumulators: the row sum is latency-bound otherwise
+        acc_c = 0.0
+        for j in range(indptr[i], indptr[i + 1]):
+            c = indices[j]
+            acc_m += values[j, 0] * uw[c, 0]
+            acc_c += values[j, 1] * uw[c, 1]
+        out[i] = acc_m + acc_c + c_f * f_const[i] - c_aq * aq[i]
+
+
+@njit(cache=True, _nrt=False)
+def _effective_product(indptr, indices, a_values, q, out):
+    """``out = A q`` (``a_values`` of :func:`history_operator`)."""
     for i in range(out.shape[0]):
         acc = 0.0
         for j in range(indptr[i], indptr[i + 1]):
-            c = indices[j]
-            acc += values[j, 0] * uwq[c, 0] + values[j, 1] * uwq[c, 1] + values[j, 2] * uwq[c, 2]
+            acc += a_values[j] * q[indices[j]]
         out[i] = acc
 
 
-@njit(cache=True, inline="always")
-def _add_loads(rhs, coef, t, f_const, exc_dofs, exc_amp, exc_omega, exc_phase):
-    """``rhs += coef * f(t)``: constant load plus the harmonic (unbalance) loads."""
-    n = rhs.shape[0]
-    for i in range(n):
-        rhs[i] += coef * f_const[i]
+@njit(cache=True, _nrt=False)
+def _add_harmonic_loads(rhs, coef, t, exc_dofs, exc_amp, exc_omega, exc_phase):
+    """``rhs += coef * f_h(t)``: the harmonic (unbalance) loads ``amp (cos, sin)(omega t + phase)``."""
     for e in range(exc_omega.shape[0]):
         ph = exc_omega[e] * t + exc_phase[e]
         rhs[exc_dofs[e, 0]] += coef * exc_amp[e] * np.cos(ph)
         rhs[exc_dofs[e, 1]] += coef * exc_amp[e] * np.sin(ph)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def _add_link_loads(rhs, coef, g, dof_a, dof_b):
     """``rhs += coef * B g``."""
     for j in range(g.shape[0]):
@@ -248,7 +304,7 @@ def block_inverse(A):
     for b, g in enumerate(groups):
         blocks[b, : len(g), : len(g)] = np.linalg.inv(A[np.ix_(g, g)])
     starts = np.concatenate([[0], np.cumsum([len(g) for g in groups])]).astype(np.int64)
-    return starts, np.concatenate(groups).astype(np.int64), blocks
+    return starts, np.concatenate(groups).astype(np.uint64), blocks  # unsigned: no wraparound in gathers
 
 
 # blocks above this size go through BLAS; below it a loop the compiler vectorizes is faster
@@ -283,7 +339,7 @@ def _block_solve(starts, dofs, blocks, rhs, out, xb, yb):
 @njit(cache=True)
 def generalized_alpha_run(
     q, v, a, t0, dt, n_steps, rho_inf,
-    h_ptr, h_idx, h_val, blk_start, blk_dofs, blk_inv,
+    h_ptr, h_idx, h_val, a_val, blk_start, blk_dofs, blk_inv,
     f_const, exc_dofs, exc_amp, exc_omega, exc_phase,
     dof_a, dof_b, P, S, kinds, params, omegas, dirs,
     rec_dofs, rec_every, rec_q, rec_v,
@@ -299,9 +355,9 @@ def generalized_alpha_run(
         Time step, s.
     rho_inf : float
         Spectral radius at infinite frequency, 0..1 (1: trapezoidal rule).
-    h_ptr, h_idx, h_val : arrays
-        The history operator ``H = [M, Ct, -alpha_f K] / (1 - alpha_f)`` on one
-        sparse pattern (:func:`history_operator`), applied to ``(u, w, q0)``.
+    h_ptr, h_idx, h_val, a_val : arrays
+        ``M / (1 - alpha_f)``, ``Ct / (1 - alpha_f)`` and ``A`` on one sparse
+        pattern (:func:`history_operator`).
     blk_start, blk_dofs, blk_inv : arrays
         Inverse of the effective matrix ``A`` (:func:`effective_matrix`) by
         blocks (:func:`block_inverse`).
@@ -363,10 +419,12 @@ def generalized_alpha_run(
     beta = 0.25 * (1.0 - am + af) ** 2
     cq = 1.0 / (beta * dt * dt)  # a1 = cq (q1 - q_hat)
     cv = gamma / (beta * dt)  # v1 = v_hat + cv (q1 - q_hat)
+    cm = (1.0 - am) / ((1.0 - af) * beta * dt * dt)  # A = K + cv Ct + cm M
     inv1f = 1.0 / (1.0 - af)
     q_hat = np.empty(n)
     v_hat = np.empty(n)
-    uwq = np.empty((n, 3))
+    uw = np.empty((n, 2))
+    aq = np.empty(n)  # A q at the current state
     rhs = np.empty(n)
     q_lin = np.empty(n)
     pg = np.empty(n)
@@ -384,6 +442,7 @@ def generalized_alpha_run(
     r_try = np.empty(m2)
     jac = np.empty((m2, m2))
     piv = np.zeros(m2, dtype=np.int64)
+    work = np.empty(m2)
     have_jac = False
     theta = 0.5  # contraction of the Newton iteration, as last measured
     since_check = CHECK_EVERY  # steps since it was measured
@@ -404,6 +463,7 @@ def generalized_alpha_run(
         return SFD_CONTACT, 0, 0, eps_peak, 0, 0
     for i in range(m2):
         g_prev[i] = g[i]
+    _effective_product(h_ptr, h_idx, a_val, q, aq)
 
     for step in range(n_steps):
         t_0 = t0 + step * dt
@@ -413,13 +473,13 @@ def generalized_alpha_run(
             vh = v[i] + dt * (1.0 - gamma) * a[i]
             q_hat[i] = qh
             v_hat[i] = vh
-            uwq[i, 0] = (1.0 - am) * cq * qh - am * a[i]
-            uwq[i, 1] = (1.0 - af) * (cv * qh - vh) - af * v[i]
-            uwq[i, 2] = q[i]
-        _history_product(h_ptr, h_idx, h_val, uwq, rhs)
-        _add_loads(rhs, af * inv1f, t_0, f_const, exc_dofs, exc_amp, exc_omega, exc_phase)
+            uw[i, 0] = (1.0 - am) * cq * qh - am * a[i] + af * cm * q[i]
+            uw[i, 1] = (1.0 - af) * (cv * qh - vh) - af * v[i] + af * cv * q[i]
+        # loads at t1 plus alpha_f / (1 - alpha_f) times those at t0
+        _history_product(h_ptr, h_idx, h_val, uw, aq, af * inv1f, f_const, inv1f, rhs)
+        _add_harmonic_loads(rhs, af * inv1f, t_0, exc_dofs, exc_amp, exc_omega, exc_phase)
+        _add_harmonic_loads(rhs, 1.0, t1, exc_dofs, exc_amp, exc_omega, exc_phase)
         _add_link_loads(rhs, af * inv1f, g, dof_a, dof_b)
-        _add_loads(rhs, 1.0, t1, f_const, exc_dofs, exc_amp, exc_omega, exc_phase)
         _block_solve(blk_start, blk_dofs, blk_inv, rhs, q_lin, xb, yb)
         _gather(q_lin, dof_a, dof_b, r_lin)
         _gather(q_hat, dof_a, dof_b, r_hat)
@@ -428,12 +488,9 @@ def generalized_alpha_run(
 
         # predictor r_lin + S (2 g_n - g_(n-1)), then g_prev <- g_n
         for i in range(m2):
-            acc = r_lin[i]
-            for j in range(m2):
-                acc += S[i, j] * (2.0 * g[j] - g_prev[j])
-            r[i] = acc
-        for i in range(m2):
+            delta[i] = 2.0 * g[i] - g_prev[i]
             g_prev[i] = g[i]
+        _affine_product(r_lin, S, delta, r)
         res_norm, eps = _residual(r, r_hat, rd_hat, cv, r_lin, S, phase, kinds, params, omegas, dirs,
                                   g, kmat, dmat, rd, res)
         evaluations += 1
@@ -447,7 +504,7 @@ def generalized_alpha_run(
             if converged:
                 break
             if not have_jac:
-                _newton_matrix(S, kmat, dmat, cv, jac, piv)
+                _newton_matrix(S, kmat, dmat, cv, jac, piv, work)
                 factorizations += 1
                 have_jac = True
                 fresh = True
@@ -513,8 +570,11 @@ def generalized_alpha_run(
             return NEWTON_FAILED, step, newton_total, eps_peak, evaluations, factorizations
         since_check += 1
 
-        # full state update: q1 = q_lin + P g1 (dense product through BLAS)
+        # full state update: q1 = q_lin + P g1 (dense product through BLAS), A q1 = rhs + B g1
         np.dot(P, g, pg)
+        for i in range(n):
+            aq[i] = rhs[i]
+        _add_link_loads(aq, 1.0, g, dof_a, dof_b)
         for i in range(n):
             acc = q_lin[i] + pg[i]
             q[i] = acc

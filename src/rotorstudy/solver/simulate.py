@@ -71,7 +71,7 @@ def advance(system: System, state: State, n_steps: int, rec_dofs=None) -> tuple:
     L = system.links
     status, done, newton, eps_peak, evaluations, factorizations = generalized_alpha_run(
         state.q, state.v, state.a, state.t, system.dt, int(n_steps), sa["rho_inf"],
-        sa["h_ptr"], sa["h_idx"], sa["h_val"], sa["blk_start"], sa["blk_dofs"], sa["blk_inv"],
+        sa["h_ptr"], sa["h_idx"], sa["h_val"], sa["a_val"], sa["blk_start"], sa["blk_dofs"], sa["blk_inv"],
         system.assembly.f_gravity, system.exc_dofs, system.exc_amp, system.exc_omega, system.exc_phase,
         L.dof_a, L.dof_b, sa["P"], sa["S"], L.kinds, L.params, system.omegas, L.dirs,
         rec_idx, 1 if rec_dofs is not None else 0, rec_q, rec_v,

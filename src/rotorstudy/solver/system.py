@@ -15,7 +15,7 @@ from ..analysis.signals import common_period_revolutions
 from ..engine.assembly import Assembly, assemble
 from ..engine.modal import spool_speeds
 from ..engine.model import Engine, load_engine
-from ..forces.links import BEARING, N_PARAMS, RUB, SFD, direction_table, link_forces_at, link_row
+from ..forces.links import BEARING, N_PARAMS, RUB, SFD, direction_table, link_forces_at, link_row, share_phases
 from .case import Case, CaseError
 from .generalized_alpha import block_inverse, effective_matrix, history_operator
 
@@ -142,6 +142,7 @@ def _link_table(engine: Engine, assembly: Assembly, case: Case) -> LinkTable:
                 r.disk, r.casing, bf * (r.gap + r.depth + 1e-6))
     kinds = np.array(kinds, dtype=np.int64)
     params = np.array(params, dtype=float).reshape(-1, N_PARAMS)
+    share_phases(kinds, params)
     return LinkTable(
         names=names,
         kinds=kinds,
@@ -239,9 +240,10 @@ def set_time_step(system: System, steps_per_revolution: int) -> None:
     for b in range(len(blk_start) - 1):
         idx = blk_dofs[blk_start[b]:blk_start[b + 1]]
         P[idx] = blk_inv[b, : len(idx), : len(idx)] @ system.B[idx]
-    h_ptr, h_idx, h_val = history_operator(a.K, system.Ct, a.M, rho_inf)
-    arrays = dict(blk_start=blk_start, blk_dofs=blk_dofs, blk_inv=blk_inv, P=np.ascontiguousarray(P),
-                  S=np.ascontiguousarray(system.B.T @ P), rho_inf=rho_inf, h_ptr=h_ptr, h_idx=h_idx, h_val=h_val)
+    h_ptr, h_idx, h_val, a_val = history_operator(a.K, system.Ct, a.M, dt, rho_inf)
+    arrays = dict(blk_start=blk_start, blk_dofs=blk_dofs, blk_inv=blk_inv, P=P,
+                  S=np.ascontiguousarray(system.B.T @ P), rho_inf=rho_inf, h_ptr=h_ptr, h_idx=h_idx, h_val=h_val,
+                  a_val=a_val)
     system.dt = dt
     system.steps_per_revolution = steps_per_revolution
     system.step_arrays = arrays
