@@ -31,7 +31,7 @@ sweep:
   rpm_start: 6300.0
   rpm_stop: 42300.0
   rpm_step: 150.0
-  chunk_size: 31                  # speeds per job: 8 jobs per sweep (job start-up costs about 1.5 s)
+  chunk_size: 61                  # speeds per job: 4 jobs per sweep (a job's start-up costs about 3 s)
   first_transient_revolutions: 150  # at a chunk's first speed, from the static equilibrium
   direction: up                   # up, down or both (run-up and run-down branches)
   # regime labels (rotorstudy.analysis.regimes): period-n if the Poincare set (once per common
