@@ -104,13 +104,22 @@ def chunk_cost():
     return time.perf_counter() - t0, rpms
 
 
-def solve_ivp_baseline(rpm=10800.0, revolutions=2.0):
-    """RK45 (rtol 1e-6) on the same equations against our integrator, both against a fine reference."""
+def solve_ivp_baseline(rpm=10800.0, revolutions=2.0, settle_revolutions=40, samples_per_revolution=64):
+    """RK45 (rtol 1e-6) on the same equations against our integrator, both against a fine reference.
+
+    The window starts on the attractor (after ``settle_revolutions`` of our
+    integrator) from the same ``(q, v)`` for every method; the error is the
+    largest deviation from the reference at ``samples_per_revolution`` instants
+    per revolution over nodes 5 and 14 (x, y), relative to the reference's
+    peak-to-peak over the window. Our integrator runs at 256 (the study's
+    setting) and 512 to 4096 steps per revolution: its error falls as dt^2.
+    """
     from scipy.integrate import solve_ivp
 
     case = case_from_dict(dict(BASE, rub=dict(enabled=False)))
     s = build_system(case, rpm)
-    st0 = start_state(s)
+    st = start_state(s)
+    advance(s, st, settle_revolutions * s.steps_per_revolution)
     a = s.assembly
     n = s.n
     Minv = np.linalg.inv(a.M)
@@ -120,39 +129,48 @@ def solve_ivp_baseline(rpm=10800.0, revolutions=2.0):
         g, *_ = s.link_state(q, v, t)
         return np.concatenate([v, Minv @ (s.external_force(t) + s.B @ g - s.Ct @ v - a.K @ q)])
 
-    t_end = revolutions * 60.0 / rpm
-    y0 = np.concatenate([st0.q, st0.v])
-    watch = [a.dofs.index(5, "x"), a.dofs.index(5, "y"), a.dofs.index(14, "x"), a.dofs.index(14, "y")]
+    t0 = st.t
+    period = 60.0 / rpm
+    n_samples = int(round(revolutions * samples_per_revolution))
+    t_eval = t0 + period / samples_per_revolution * np.arange(1, n_samples + 1)
+    y0 = np.concatenate([st.q, st.v])
+    watch = [a.dofs.index(nd, d) for nd in (5, 14) for d in ("x", "y")]
 
-    t0 = time.perf_counter()
-    ref = solve_ivp(rhs, (0.0, t_end), y0, method="Radau", rtol=1e-9, atol=1e-14, t_eval=[t_end])
-    t_ref = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    rk = solve_ivp(rhs, (0.0, t_end), y0, method="RK45", rtol=1e-6, atol=1e-12, t_eval=[t_end])
-    t_rk = time.perf_counter() - t0
+    t_start = time.perf_counter()
+    ref = solve_ivp(rhs, (t0, t_eval[-1]), y0, method="Radau", rtol=1e-10, atol=1e-15, t_eval=t_eval)
+    t_ref = time.perf_counter() - t_start
+    t_start = time.perf_counter()
+    rk = solve_ivp(rhs, (t0, t_eval[-1]), y0, method="RK45", rtol=1e-6, atol=1e-12, t_eval=t_eval)
+    t_rk = time.perf_counter() - t_start
+    x_ref = ref.y[watch]
+    scale = np.ptp(x_ref, axis=1).max()
 
-    def ours(steps):
+    def error(x):
+        return float(np.abs(x - x_ref).max() / scale)
+
+    start = State(t0, st.q.copy(), st.v.copy(), s.acceleration(st.q, st.v, t0))
+    ours = {}
+    for steps in (256, 512, 1024, 2048, 4096):
         set_time_step(s, steps)
         n_steps = int(round(revolutions * steps))
+        every = steps // samples_per_revolution
+        keys = [a.dofs.keys[i] for i in watch]
 
         def run():
-            st = State(0.0, st0.q.copy(), st0.v.copy(), st0.a.copy())
-            advance(s, st, n_steps)
-            return st
+            state = start.copy()
+            rec_q, *_ = advance(s, state, n_steps, keys)
+            return rec_q
 
+        run()  # compiled already; warms the caches for this step
         t_run, _ = median_time(run, 3)
-        return t_run, run().q
-
-    ours(256)  # compile
-    t_ours, q_ours = ours(256)
-    disp = ref.y[:n, -1] - y0[:n]
-    scale = np.abs(disp[watch]).max()
-    err_ours = float(np.abs(q_ours[watch] - ref.y[watch, -1]).max() / scale)
-    err_rk = float(np.abs(rk.y[watch, -1] - ref.y[watch, -1]).max() / scale)
-    return dict(window_s=t_end, rpm=rpm, reference="scipy Radau rtol 1e-9 atol 1e-14", reference_wall_s=t_ref,
-                rk45_wall_s=t_rk, rk45_rhs_evaluations=int(rk.nfev), rotorstudy_wall_s=t_ours,
-                rotorstudy_steps_per_revolution=256, speedup=t_rk / t_ours,
-                rk45_relative_error=err_rk, rotorstudy_relative_error=err_ours)
+        ours[steps] = dict(wall_s=t_run, relative_error=error(run()[every - 1::every].T))
+    t_ours = ours[256]["wall_s"]
+    return dict(window_s=float(t_eval[-1] - t0), rpm=rpm, start=f"on the attractor after {settle_revolutions} revolutions",
+                reference="scipy Radau rtol 1e-10 atol 1e-15", reference_wall_s=t_ref,
+                rk45_wall_s=t_rk, rk45_rhs_evaluations=int(rk.nfev), rk45_relative_error=error(rk.y[watch]),
+                rotorstudy_wall_s=t_ours, rotorstudy_steps_per_revolution=256, speedup=t_rk / t_ours,
+                rotorstudy_relative_error=ours[256]["relative_error"],
+                rotorstudy_by_steps={str(k): v for k, v in ours.items()})
 
 
 def peak_memory_of_chunk():
@@ -192,7 +210,9 @@ def main():
     for label, rpm, rub in [("low speed 6300 rpm", 6300.0, False), ("near 1st critical 8400 rpm", 8400.0, False),
                             ("top speed 42300 rpm + rub", 42300.0, True)]:
         us, system = step_cost(rpm, rub)
-        steps[label] = dict(rpm=rpm, rub=rub, us_per_step=us, links=len(system.links.names), dofs=system.n)
+        per_step = {k: v / system.run_stats["steps"] for k, v in system.run_stats.items() if k != "steps"}
+        steps[label] = dict(rpm=rpm, rub=rub, us_per_step=us, links=len(system.links.names), dofs=system.n,
+                            per_step=per_step)
     res["integrator_step"] = steps
     res["force_evaluation_us"] = force_cost(system)
     res["force_evaluation_links"] = "6 bearings x 18 elements, 4 SFDs, 1 rub x 20 blades"
@@ -208,15 +228,22 @@ def main():
     print(f"rotorstudy {__version__} on {res['machine']} ({res['cpus']} cores)")
     print(f"{'measurement':<44} {'value':>14}")
     for label, d in steps.items():
-        print(f"{'us per step, ' + label:<44} {d['us_per_step']:>14.2f}")
-    print(f"{'us per evaluation of all link forces':<44} {res['force_evaluation_us']:>14.3f}")
+        ps = d["per_step"]
+        print(f"{'us per step, ' + label:<44} {d['us_per_step']:>14.2f}   per step: {ps['link_evaluations']:.2f} "
+              f"force evaluations, {ps['newton_updates']:.2f} Newton updates, {ps['factorizations']:.2f} LU")
+    fe = res["force_evaluation_us"]
+    print(f"{'us per evaluation of all link forces, new t':<44} {fe['new_time']:>14.3f}")
+    print(f"{'us per evaluation, same t (Newton iteration)':<44} {fe['same_time']:>14.3f}")
     print(f"{'s per sweep chunk (16 speeds, with rub)':<44} {wall:>14.2f}")
     b = res["solve_ivp_baseline"]
     print(f"{'solve_ivp RK45 wall (s), 2 revs at 10800':<44} {b['rk45_wall_s']:>14.3f}")
+    print(f"{'Radau reference wall (s), same window':<44} {b['reference_wall_s']:>14.3f}")
     print(f"{'rotorstudy wall (s), same window':<44} {b['rotorstudy_wall_s']:>14.4f}")
     print(f"{'speed-up over RK45':<44} {b['speedup']:>14.1f}")
     print(f"{'RK45 relative error vs Radau reference':<44} {b['rk45_relative_error']:>14.2e}")
-    print(f"{'rotorstudy relative error vs reference':<44} {b['rotorstudy_relative_error']:>14.2e}")
+    for steps, d in b["rotorstudy_by_steps"].items():
+        label = f"rotorstudy {steps} steps/rev: error, speed-up"
+        print(f"{label:<44} {d['relative_error']:>14.2e} {b['rk45_wall_s'] / d['wall_s']:>8.1f}")
     print(f"{'peak memory of one chunk job (MiB)':<44} {res['peak_memory_chunk_mib']:>14.1f}")
     if args.scaling:
         sc = res["scaling"]

@@ -236,3 +236,26 @@ def test_sfd_tiny_offset_does_not_underflow():
     expected = -SFD["mu"] * SFD["radius"] * SFD["length"] ** 3 / c**3 * math.pi / 2 * 0.125
     assert f[1] == pytest.approx(expected, rel=1e-12)
 
+
+
+def test_sfd_subnormal_velocity_keeps_a_unit_direction():
+    """Hypothesis found vx = -vy = 5e-324: hypot and division there gave (-1, 1), not a unit
+    vector, and a film damping matrix that was not positive semi-definite."""
+    C = SFD["clearance"]
+    for vx, vy in ((-5e-324, 5e-324), (1e-320, 3e-321), (0.0, -5e-324)):
+        fx, fy, dxx, dxy, dyy, _ = sfd_kernel(0.5 * C, 0.0, vx, vy, *SFD.values())
+        ref = sfd_kernel(0.5 * C, 0.0, vx * 1e300, vy * 1e300, *SFD.values())
+        assert dxx >= 0 and dyy >= 0 and dxx * dyy - dxy * dxy >= -1e-9 * dxx * dyy
+        assert np.allclose([dxx, dxy, dyy], ref[2:5], rtol=1e-12)
+
+
+@settings(max_examples=300, deadline=None)
+@given(angle=st.floats(-1e5, 1e5))
+def test_table_cos_sin_matches_libm(angle):
+    """The cage and blade angles' (cos, sin) by table and angle addition: exact to the
+    rounding of the argument (ulp(angle)) plus a few ulps of the result."""
+    from rotorstudy.forces.kernels import cos_sin
+
+    c, s = cos_sin(angle)
+    tol = 4e-16 + 2.0 * math.ulp(angle)
+    assert abs(c - math.cos(angle)) <= tol and abs(s - math.sin(angle)) <= tol

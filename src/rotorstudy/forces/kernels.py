@@ -19,6 +19,33 @@ import numpy as np
 from numba import njit
 
 TWO_PI = 2.0 * math.pi
+_TWO_600 = 2.0**600
+
+
+_TABLE_SIZE = 1024
+_TABLE_STEP = 2.0 * math.pi / _TABLE_SIZE
+_COS_SIN_TABLE = np.array([[math.cos(k * _TABLE_STEP), math.sin(k * _TABLE_STEP)] for k in range(_TABLE_SIZE)])
+
+
+@njit(cache=True)
+def cos_sin(angle):
+    """``(cos, sin)(angle)`` by angle addition from a 1024-entry table.
+
+    ``angle = k step + rest`` with ``|rest| <= step/2 = 0.0031``; the table gives
+    ``(cos, sin)(k step)`` and Taylor series to ``rest**8`` (remainder below
+    ``1e-21``) give ``(cos, sin)(rest)``. A quarter of the cost of ``math.cos``
+    plus ``math.sin``; the error is that of the argument reduction, about
+    ``1e-16 |angle|`` (the argument itself is no better).
+    """
+    k = math.floor(angle / _TABLE_STEP + 0.5)
+    rest = angle - k * _TABLE_STEP
+    r2 = rest * rest
+    c_rest = 1.0 - r2 * (0.5 - r2 * (1.0 / 24.0 - r2 * (1.0 / 720.0 - r2 * (1.0 / 40320.0))))
+    s_rest = rest * (1.0 - r2 * (1.0 / 6.0 - r2 * (1.0 / 120.0 - r2 * (1.0 / 5040.0))))
+    i = int(k) % _TABLE_SIZE
+    ck = _COS_SIN_TABLE[i, 0]
+    sk = _COS_SIN_TABLE[i, 1]
+    return ck * c_rest - sk * s_rest, sk * c_rest + ck * s_rest
 
 
 @njit(cache=True)
@@ -140,6 +167,10 @@ def _g1_antiderivative(alpha, eps, root, ratio):
     return 2.0 / root * (math.atan2(ratio * math.sin(hr), math.cos(hr)) + m * math.pi)
 
 
+_SERIES_INV = np.array([1.0 / (k + 2) for k in range(16)])
+_SERIES_COEF = np.array([0.5 * (k + 1) * (k + 2) for k in range(16)])
+
+
 @njit(cache=True)
 def _sommerfeld_series(eps, ca, sa, cb, sb, length):
     """``I_cc, I_cs, I_ss`` over ``[a, b]`` from the binomial series (small eps).
@@ -159,10 +190,11 @@ def _sommerfeld_series(eps, ca, sa, cb, sb, length):
     iss = 0.0
     ek = 1.0
     for k in range(16):
-        c_k2 = (qb * sb - qa * sa) / (k + 2) + (k + 1) / (k + 2) * c_k
-        t = 0.5 * (k + 1) * (k + 2) * ek
+        inv = _SERIES_INV[k]  # 1 / (k + 2), no division in the loop
+        c_k2 = (qb * sb - qa * sa) * inv + (k + 1) * inv * c_k
+        t = _SERIES_COEF[k] * ek
         icc += t * c_k2
-        ics -= t * (qb * cb - qa * ca) / (k + 2)
+        ics -= t * (qb * cb - qa * ca) * inv
         iss += t * (c_k - c_k2)
         c_k, c_k1 = c_k1, c_k2
         qa *= ca
@@ -247,18 +279,20 @@ def _polar(x, y):
     """``(r, cos, sin)`` of the vector ``(x, y)``; ``(0, 1, 0)`` for the zero vector.
 
     One square root and one division where ``x*x + y*y`` is a normal number;
-    ``hypot`` and two divisions below that, where the squares would underflow
-    (a 1e-161 m offset must still give a unit direction).
+    below that the vector is first scaled by ``2**600`` (exact), so that a
+    1e-161 m offset or a subnormal velocity still gives a unit direction.
     """
     r2 = x * x + y * y
     if r2 > 1e-290:
         r = math.sqrt(r2)
         ir = 1.0 / r
         return r, x * ir, y * ir
-    r = math.hypot(x, y)
-    if r > 0.0:
-        return r, x / r, y / r
-    return 0.0, 1.0, 0.0
+    if x == 0.0 and y == 0.0:
+        return 0.0, 1.0, 0.0
+    xs = x * _TWO_600
+    ys = y * _TWO_600
+    rs = math.sqrt(xs * xs + ys * ys)
+    return rs / _TWO_600, xs / rs, ys / rs
 
 
 @njit(cache=True)

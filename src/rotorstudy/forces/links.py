@@ -30,7 +30,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .kernels import bearing_at_phase, element_directions, rub_at_phase, sfd_film
+from .kernels import bearing_at_phase, cos_sin, element_directions, rub_at_phase, sfd_film
 
 BEARING = 0
 SFD = 1
@@ -98,8 +98,7 @@ def link_phases(t, kinds, params, omegas, phase):
             phase[l, 0] = phase[src, 0]
             phase[l, 1] = phase[src, 1]
         else:
-            phase[l, 0] = math.cos(ang)
-            phase[l, 1] = math.sin(ang)
+            phase[l, 0], phase[l, 1] = cos_sin(ang)
 
 
 @njit(cache=True, _nrt=False)
@@ -121,7 +120,9 @@ def link_forces(r, rd, phase, kinds, params, omegas, dirs, g, kmat, dmat):
     g : ndarray (2 L,), out
         Force on the first body of each link, N.
     kmat, dmat : ndarray (L, 2, 2), out
-        ``-dg/dr`` (N/m) and ``-dg/drd`` (N s/m) of each link.
+        ``-dg/dr`` (N/m) and ``-dg/drd`` (N s/m) of each link. Only the nonzero
+        ones are written (``kmat`` of bearings and rubs, ``dmat`` of SFDs): pass
+        arrays that start as zeros.
 
     Returns
     -------
@@ -131,42 +132,37 @@ def link_forces(r, rd, phase, kinds, params, omegas, dirs, g, kmat, dmat):
     """
     eps_max = 0.0
     for l in range(kinds.shape[0]):
-        # scalars only: a row view params[l] would be a new array object per link
         x = r[2 * l]
         y = r[2 * l + 1]
         k = kinds[l]
-        kxy2 = 0.0
-        dxx = 0.0
-        dxy = 0.0
-        dyy = 0.0
-        if k == BEARING:
-            fx, fy, kxx, kxy, kyy = bearing_at_phase(x, y, phase[l, 0], phase[l, 1], dirs, l, int(params[l, 0]),
-                                                     params[l, 1], params[l, 2], params[l, 3])
-            kxy2 = kxy
-        elif k == SFD:
+        if k == SFD:
             fx, fy, dxx, dxy, dyy, eps = sfd_film(x, y, rd[2 * l], rd[2 * l + 1], params[l, 4], params[l, 5])
             if eps > eps_max:
                 eps_max = eps
-            kxx = 0.0
-            kxy = 0.0
-            kyy = 0.0
+            d = dmat[l]
+            d[0, 0] = dxx
+            d[0, 1] = dxy
+            d[1, 0] = dxy
+            d[1, 1] = dyy
         else:
-            sign = 1.0 if omegas[int(params[l, 7])] >= 0.0 else -1.0
-            fx, fy, kxx, kxy, kxy2, kyy = rub_at_phase(
-                x - params[l, 8], y - params[l, 9], phase[l, 0], phase[l, 1], dirs, l, int(params[l, 0]),
-                params[l, 1], params[l, 2], params[l, 3], params[l, 4], params[l, 6], params[l, 10],
-                params[l, 11], params[l, 12], sign,
-            )
+            if k == BEARING:
+                fx, fy, kxx, kxy, kyy = bearing_at_phase(x, y, phase[l, 0], phase[l, 1], dirs, l,
+                                                         int(params[l, 0]), params[l, 1], params[l, 2], params[l, 3])
+                kyx = kxy
+            else:
+                sign = 1.0 if omegas[int(params[l, 7])] >= 0.0 else -1.0
+                fx, fy, kxx, kxy, kyx, kyy = rub_at_phase(
+                    x - params[l, 8], y - params[l, 9], phase[l, 0], phase[l, 1], dirs, l, int(params[l, 0]),
+                    params[l, 1], params[l, 2], params[l, 3], params[l, 4], params[l, 6], params[l, 10],
+                    params[l, 11], params[l, 12], sign,
+                )
+            m = kmat[l]
+            m[0, 0] = kxx
+            m[0, 1] = kxy
+            m[1, 0] = kyx
+            m[1, 1] = kyy
         g[2 * l] = fx
         g[2 * l + 1] = fy
-        kmat[l, 0, 0] = kxx
-        kmat[l, 0, 1] = kxy
-        kmat[l, 1, 0] = kxy2
-        kmat[l, 1, 1] = kyy
-        dmat[l, 0, 0] = dxx
-        dmat[l, 0, 1] = dxy
-        dmat[l, 1, 0] = dxy
-        dmat[l, 1, 1] = dyy
     return eps_max
 
 

@@ -63,30 +63,36 @@ def _lu_factor(a, piv, work):
     """In-place LU with partial pivoting of a small dense matrix (``work``: length n).
 
     The pivot row is copied to ``work`` and the rows are updated through
-    views, so that the inner loops are unit-stride and free of aliasing.
+    views indexed from 0, so that the inner loops are unit-stride, free of
+    aliasing and of Numba's negative-index code.
     """
     n = a.shape[0]
     for k in range(n):
-        p = k
-        big = abs(a[k, k])
-        for i in range(k + 1, n):
-            v = abs(a[i, k])
+        below = a[k:, k]
+        p = 0
+        big = abs(below[0])
+        for i in range(1, n - k):
+            v = abs(below[i])
             if v > big:
                 big = v
                 p = i
+        p += k
         piv[k] = p
         if p != k:
+            rk = a[k]
+            rp = a[p]
             for j in range(n):
-                tmp = a[k, j]
-                a[k, j] = a[p, j]
-                a[p, j] = tmp
+                tmp = rk[j]
+                rk[j] = rp[j]
+                rp[j] = tmp
         d = a[k, k]
         if d == 0.0:
             continue
         inv = 1.0 / d
         m = n - k - 1
+        pivot_row = a[k, k + 1:]
         for jj in range(m):
-            work[jj] = a[k, k + 1 + jj]
+            work[jj] = pivot_row[jj]
         for i in range(k + 1, n):
             f = a[i, k] * inv
             a[i, k] = f
@@ -112,11 +118,12 @@ def _lu_solve(a, piv, b):
             acc += row[j] * b[j]
         b[i] -= acc
     for i in range(n - 1, -1, -1):
-        row = a[i]
+        tail = a[i, i + 1:]  # views indexed from 0: no wraparound code in the loop
+        x = b[i + 1:]
         acc = 0.0
-        for j in range(i + 1, n):
-            acc += row[j] * b[j]
-        b[i] = (b[i] - acc) / row[i]
+        for j in range(n - 1 - i):
+            acc += tail[j] * x[j]
+        b[i] = (b[i] - acc) / a[i, i]
 
 
 @njit(cache=True, fastmath={"reassoc", "contract"}, _nrt=False)
@@ -180,14 +187,18 @@ def _affine_product(b, S, x, out):
 def _newton_matrix(S, kmat, dmat, cv, jac, piv, work):
     """Factor ``J = dR/dr = I + S blockdiag(kmat + cv dmat)`` in place into ``jac``."""
     m2 = S.shape[0]
+    nl = kmat.shape[0]
     for i in range(m2):
-        for l in range(kmat.shape[0]):
-            for b in range(2):
-                jac[i, 2 * l + b] = (
-                    S[i, 2 * l] * (kmat[l, 0, b] + cv * dmat[l, 0, b])
-                    + S[i, 2 * l + 1] * (kmat[l, 1, b] + cv * dmat[l, 1, b])
-                )
-        jac[i, i] += 1.0
+        s_row = S[i]
+        j_row = jac[i]
+        for l in range(nl):
+            sx = s_row[2 * l]
+            sy = s_row[2 * l + 1]
+            k = kmat[l]
+            d = dmat[l]
+            j_row[2 * l] = sx * (k[0, 0] + cv * d[0, 0]) + sy * (k[1, 0] + cv * d[1, 0])
+            j_row[2 * l + 1] = sx * (k[0, 1] + cv * d[0, 1]) + sy * (k[1, 1] + cv * d[1, 1])
+        j_row[i] += 1.0
     _lu_factor(jac, piv, work)
 
 
@@ -241,13 +252,15 @@ def _history_product(indptr, indices, values, uw, aq, c_aq, f_const, c_f, out):
     """``out = [M u' + Ct w'] / (1 - alpha_f) - c_aq A q0 + c_f f_const`` with the first two
     columns of :func:`history_operator`'s values applied to ``uw = (u', w')``."""
     for i in range(out.shape[0]):
-        acc_m = 0.0  # two accumulators: the row sum is latency-bound otherwise
-        acc_c = 0.0
-        for j in range(indptr[i], indptr[i + 1]):
-            c = indices[j]
-            acc_m += values[j, 0] * uw[c, 0]
-            acc_c += values[j, 1] * uw[c, 1]
-        out[i] = acc_m + acc_c + c_f * f_const[i] - c_aq * aq[i]
+        p0 = indptr[i]
+        p1 = indptr[i + 1]
+        cols = indices[p0:p1]  # views indexed from 0: no wraparound code in the loop
+        vals = values[p0:p1]
+        acc = c_f * f_const[i] - c_aq * aq[i]
+        for j in range(p1 - p0):
+            c = cols[j]
+            acc += vals[j, 0] * uw[c, 0] + vals[j, 1] * uw[c, 1]
+        out[i] = acc
 
 
 @njit(cache=True, _nrt=False)
@@ -279,69 +292,108 @@ def _add_link_loads(rhs, coef, g, dof_a, dof_b):
             rhs[dof_b[j]] -= coef * g[j]
 
 
-def block_inverse(A):
-    """Inverse of ``A`` by the diagonal blocks of its sparsity pattern.
+def block_order(A):
+    """DOF order that makes ``A`` block diagonal by the blocks of its sparsity pattern.
 
     In the nonlinear-support model the rotors touch the static structure only
     through the nonlinear links, so ``A`` falls apart into independent blocks
-    (the paper's engine: 32 + 32 + 44 + 44 DOFs), and their inverses are a
-    quarter of the dense ``A^-1``.
+    (the paper's engine: 32 + 32 + 44 + 44 DOFs); the integrator works in this
+    order, where each block is a contiguous range.
 
     Returns
     -------
-    (starts, dofs, blocks)
-        Block ``b`` holds the DOFs ``dofs[starts[b]:starts[b+1]]`` (sorted) and
-        its inverse is ``blocks[b, :nb, :nb]`` (zero-padded to the largest block).
+    (perm, starts)
+        ``perm[k]``: the DOF at solver position ``k``; block ``b`` is positions
+        ``starts[b]:starts[b+1]``.
     """
     import scipy.sparse as sp
     from scipy.sparse.csgraph import connected_components
 
     n_blocks, labels = connected_components(sp.csr_matrix(A != 0), directed=False)
-    groups = [np.nonzero(labels == b)[0] for b in range(n_blocks)]
-    groups.sort(key=lambda g: g[0])
-    nmax = max(len(g) for g in groups)
-    blocks = np.zeros((n_blocks, nmax, nmax))
-    for b, g in enumerate(groups):
-        blocks[b, : len(g), : len(g)] = np.linalg.inv(A[np.ix_(g, g)])
+    groups = sorted((np.nonzero(labels == b)[0] for b in range(n_blocks)), key=lambda g: g[0])
     starts = np.concatenate([[0], np.cumsum([len(g) for g in groups])]).astype(np.int64)
-    return starts, np.concatenate(groups).astype(np.uint64), blocks  # unsigned: no wraparound in gathers
+    return np.concatenate(groups).astype(np.int64), starts
+
+
+def block_inverse(A, starts):
+    """Inverses of the diagonal blocks of a block-diagonal ``A`` (blocks ``starts[b]:starts[b+1]``),
+    zero-padded to the largest block: shape (n_blocks, nmax, nmax)."""
+    sizes = np.diff(starts)
+    blocks = np.zeros((len(sizes), sizes.max(), sizes.max()))
+    for b, (s0, nb) in enumerate(zip(starts[:-1], sizes)):
+        blocks[b, :nb, :nb] = np.linalg.inv(A[s0:s0 + nb, s0:s0 + nb])
+    return blocks
+
+
+def column_ranges(P, starts):
+    """For each column of ``P`` (block order) the two blocks holding its nonzeros, as
+    position ranges ``(start1, stop1, start2, stop2)`` (a link couples at most two
+    bodies, so at most two blocks; an unused range is empty)."""
+    out = np.zeros((P.shape[1], 4), dtype=np.int64)
+    for j in range(P.shape[1]):
+        used = [b for b in range(len(starts) - 1) if np.any(P[starts[b]:starts[b + 1], j] != 0.0)]
+        if len(used) > 2:
+            raise ValueError(f"column {j} of A^-1 B reaches {len(used)} blocks; a link couples two bodies")
+        for k, b in enumerate(used):
+            out[j, 2 * k:2 * k + 2] = starts[b], starts[b + 1]
+    return out
 
 
 # blocks above this size go through BLAS; below it a loop the compiler vectorizes is faster
 _BLAS_BLOCK = 64
 
 
-@njit(cache=True, fastmath={"reassoc", "contract"})
-def _block_solve(starts, dofs, blocks, rhs, out, xb, yb):
-    """``out = A^-1 rhs`` from :func:`block_inverse` (``xb``, ``yb``: work arrays of the
-    padded block size). Reassociation lets the row sums vectorize; no NaN/inf
-    assumption is made."""
+@njit(cache=True, fastmath={"reassoc", "contract"}, _nrt=False)
+def _block_solve(starts, blocks, rhs, out):
+    """``out = A^-1 rhs`` for blocks of at most ``_BLAS_BLOCK`` DOFs (:func:`block_inverse`).
+    Reassociation lets the row sums vectorize; no NaN/inf assumption is made."""
+    for b in range(starts.shape[0] - 1):
+        s0 = starts[b]
+        nb = starts[b + 1] - s0
+        blk = blocks[b]
+        x = rhs[s0:s0 + nb]
+        for i in range(nb):
+            row = blk[i]
+            acc = 0.0
+            for j in range(nb):
+                acc += row[j] * x[j]
+            out[s0 + i] = acc
+
+
+@njit(cache=True)
+def _block_solve_blas(starts, blocks, rhs, out, xb, yb):
+    """:func:`_block_solve` through BLAS, for large blocks (``xb``, ``yb``: padded work arrays)."""
     nmax = blocks.shape[1]
     for b in range(starts.shape[0] - 1):
         s0 = starts[b]
         nb = starts[b + 1] - s0
-        for j in range(nb):
-            xb[j] = rhs[dofs[s0 + j]]
-        if nb > _BLAS_BLOCK:
-            for j in range(nb, nmax):
-                xb[j] = 0.0
-            np.dot(blocks[b], xb, yb)
-            for i in range(nb):
-                out[dofs[s0 + i]] = yb[i]
-        else:
-            for i in range(nb):
-                acc = 0.0
-                for j in range(nb):
-                    acc += blocks[b, i, j] * xb[j]
-                out[dofs[s0 + i]] = acc
+        for j in range(nmax):
+            xb[j] = rhs[s0 + j] if j < nb else 0.0
+        np.dot(blocks[b], xb, yb)
+        for i in range(nb):
+            out[s0 + i] = yb[i]
+
+
+@njit(cache=True, fastmath={"reassoc", "contract"}, _nrt=False)
+def _add_columns(PT, ranges, g, out):
+    """``out += P g`` with ``PT = P^T`` and each column's nonzero ranges (:func:`column_ranges`)."""
+    for j in range(g.shape[0]):
+        gj = g[j]
+        for k in range(2):
+            s0 = ranges[j, 2 * k]
+            s1 = ranges[j, 2 * k + 1]
+            col = PT[j, s0:s1]  # views: unit stride from 0, no wraparound code
+            dst = out[s0:s1]
+            for i in range(s1 - s0):
+                dst[i] += col[i] * gj
 
 
 @njit(cache=True)
 def generalized_alpha_run(
     q, v, a, t0, dt, n_steps, rho_inf,
-    h_ptr, h_idx, h_val, a_val, blk_start, blk_dofs, blk_inv,
+    h_ptr, h_idx, h_val, a_val, blk_start, blk_inv,
     f_const, exc_dofs, exc_amp, exc_omega, exc_phase,
-    dof_a, dof_b, P, S, kinds, params, omegas, dirs,
+    dof_a, dof_b, PT, p_ranges, S, kinds, params, omegas, dirs,
     rec_dofs, rec_every, rec_q, rec_v,
     newton_tol, newton_max, bound,
 ):
@@ -358,9 +410,10 @@ def generalized_alpha_run(
     h_ptr, h_idx, h_val, a_val : arrays
         ``M / (1 - alpha_f)``, ``Ct / (1 - alpha_f)`` and ``A`` on one sparse
         pattern (:func:`history_operator`).
-    blk_start, blk_dofs, blk_inv : arrays
-        Inverse of the effective matrix ``A`` (:func:`effective_matrix`) by
-        blocks (:func:`block_inverse`).
+    blk_start, blk_inv : arrays
+        Inverse of the effective matrix ``A`` (:func:`effective_matrix`) by its
+        diagonal blocks (:func:`block_inverse`); the state is in block order
+        (:func:`block_order`).
     f_const : ndarray (n,)
         Constant load (gravity), N.
     exc_dofs, exc_amp, exc_omega, exc_phase :
@@ -368,8 +421,10 @@ def generalized_alpha_run(
         ``exc_dofs[e]`` (unbalances).
     dof_a, dof_b : int64 arrays (2 L,)
         DOFs of the first and second body of each link coordinate (-1: ground).
-    P, S : ndarray
-        ``A^-1 B`` (n, 2L) and ``B^T A^-1 B`` (2L, 2L).
+    PT, p_ranges : arrays
+        ``(A^-1 B)^T`` (2L, n) and the ranges of its nonzeros (:func:`column_ranges`).
+    S : ndarray (2L, 2L)
+        ``B^T A^-1 B``.
     kinds, params, omegas, dirs : link table (see :mod:`rotorstudy.forces.links`).
     rec_dofs : int64 array
         DOFs recorded every ``rec_every`` steps into ``rec_q`` and ``rec_v``.
@@ -427,9 +482,9 @@ def generalized_alpha_run(
     aq = np.empty(n)  # A q at the current state
     rhs = np.empty(n)
     q_lin = np.empty(n)
-    pg = np.empty(n)
     xb = np.zeros(blk_inv.shape[1])
     yb = np.zeros(blk_inv.shape[1])
+    big_blocks = blk_inv.shape[1] > _BLAS_BLOCK
     r_hat = np.empty(m2)
     rd_hat = np.empty(m2)
     r = np.empty(m2)
@@ -480,7 +535,10 @@ def generalized_alpha_run(
         _add_harmonic_loads(rhs, af * inv1f, t_0, exc_dofs, exc_amp, exc_omega, exc_phase)
         _add_harmonic_loads(rhs, 1.0, t1, exc_dofs, exc_amp, exc_omega, exc_phase)
         _add_link_loads(rhs, af * inv1f, g, dof_a, dof_b)
-        _block_solve(blk_start, blk_dofs, blk_inv, rhs, q_lin, xb, yb)
+        if big_blocks:
+            _block_solve_blas(blk_start, blk_inv, rhs, q_lin, xb, yb)
+        else:
+            _block_solve(blk_start, blk_inv, rhs, q_lin)
         _gather(q_lin, dof_a, dof_b, r_lin)
         _gather(q_hat, dof_a, dof_b, r_hat)
         _gather(v_hat, dof_a, dof_b, rd_hat)
@@ -570,13 +628,13 @@ def generalized_alpha_run(
             return NEWTON_FAILED, step, newton_total, eps_peak, evaluations, factorizations
         since_check += 1
 
-        # full state update: q1 = q_lin + P g1 (dense product through BLAS), A q1 = rhs + B g1
-        np.dot(P, g, pg)
+        # full state update: q1 = q_lin + P g1, A q1 = rhs + B g1
+        _add_columns(PT, p_ranges, g, q_lin)
         for i in range(n):
             aq[i] = rhs[i]
         _add_link_loads(aq, 1.0, g, dof_a, dof_b)
         for i in range(n):
-            acc = q_lin[i] + pg[i]
+            acc = q_lin[i]
             q[i] = acc
             a[i] = cq * (acc - q_hat[i])
             v[i] = v_hat[i] + dt * gamma * a[i]

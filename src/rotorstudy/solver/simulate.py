@@ -64,19 +64,22 @@ def advance(system: System, state: State, n_steps: int, rec_dofs=None) -> tuple:
     """
     sa = system.step_arrays
     integ = system.case.integration
-    rec_idx = np.zeros(0, dtype=np.int64) if rec_dofs is None else system.assembly.dofs.indices(rec_dofs)
+    rec_idx = np.zeros(0, dtype=np.int64) if rec_dofs is None else sa["where"][system.assembly.dofs.indices(rec_dofs)]
     n_rec = n_steps if rec_dofs is not None else 0
     rec_q = np.zeros((n_rec, len(rec_idx)))
     rec_v = np.zeros((n_rec, len(rec_idx)))
+    perm = sa["perm"]
+    q, v, a = state.q[perm], state.v[perm], state.a[perm]  # block order (set_time_step)
     L = system.links
     status, done, newton, eps_peak, evaluations, factorizations = generalized_alpha_run(
-        state.q, state.v, state.a, state.t, system.dt, int(n_steps), sa["rho_inf"],
-        sa["h_ptr"], sa["h_idx"], sa["h_val"], sa["a_val"], sa["blk_start"], sa["blk_dofs"], sa["blk_inv"],
-        system.assembly.f_gravity, system.exc_dofs, system.exc_amp, system.exc_omega, system.exc_phase,
-        L.dof_a, L.dof_b, sa["P"], sa["S"], L.kinds, L.params, system.omegas, L.dirs,
+        q, v, a, state.t, system.dt, int(n_steps), sa["rho_inf"],
+        sa["h_ptr"], sa["h_idx"], sa["h_val"], sa["a_val"], sa["blk_start"], sa["blk_inv"],
+        sa["f_const"], sa["exc_dofs"], system.exc_amp, system.exc_omega, system.exc_phase,
+        sa["dof_a"], sa["dof_b"], sa["PT"], sa["p_ranges"], sa["S"], L.kinds, L.params, system.omegas, L.dirs,
         rec_idx, 1 if rec_dofs is not None else 0, rec_q, rec_v,
         float(integ["newton_tol"]), int(integ["newton_max"]), L.bound,
     )
+    state.q[perm], state.v[perm], state.a[perm] = q, v, a
     system.run_stats = dict(steps=int(done), newton_updates=int(newton), link_evaluations=int(evaluations),
                             factorizations=int(factorizations))
     if status == OK and eps_peak >= float(integ["sfd_eps_limit"]):

@@ -17,7 +17,7 @@ from ..engine.modal import spool_speeds
 from ..engine.model import Engine, load_engine
 from ..forces.links import BEARING, N_PARAMS, RUB, SFD, direction_table, link_forces_at, link_row, share_phases
 from .case import Case, CaseError
-from .generalized_alpha import block_inverse, effective_matrix, history_operator
+from .generalized_alpha import block_inverse, block_order, column_ranges, effective_matrix, history_operator
 
 
 class SimulationError(RuntimeError):
@@ -230,20 +230,39 @@ def steps_per_revolution(case: Case, rpm: float) -> int:
 
 
 def set_time_step(system: System, steps_per_revolution: int) -> None:
-    """Precompute the step matrices for ``dt = T_ref / steps_per_revolution``."""
+    """Precompute the step matrices for ``dt = T_ref / steps_per_revolution``.
+
+    Everything the kernel sees is in block order (:func:`block_order`): ``perm``
+    maps solver positions to DOFs, and :func:`advance` permutes the state in and out.
+    """
     period = 60.0 / system.rpm
     dt = period / steps_per_revolution
     a = system.assembly
     rho_inf = float(system.case.integration["rho_inf"])
-    blk_start, blk_dofs, blk_inv = block_inverse(effective_matrix(a.K, system.Ct, a.M, dt, rho_inf))
-    P = np.zeros_like(system.B)
+    perm, blk_start = block_order(effective_matrix(a.K, system.Ct, a.M, dt, rho_inf))
+    where = np.empty_like(perm)
+    where[perm] = np.arange(len(perm))
+
+    def reorder(m):
+        return m[np.ix_(perm, perm)]
+
+    M, Ct, K = reorder(a.M), reorder(system.Ct), reorder(a.K)
+    blk_inv = block_inverse(effective_matrix(K, Ct, M, dt, rho_inf), blk_start)
+    B = system.B[perm]
+    P = np.zeros_like(B)
     for b in range(len(blk_start) - 1):
-        idx = blk_dofs[blk_start[b]:blk_start[b + 1]]
-        P[idx] = blk_inv[b, : len(idx), : len(idx)] @ system.B[idx]
-    h_ptr, h_idx, h_val, a_val = history_operator(a.K, system.Ct, a.M, dt, rho_inf)
-    arrays = dict(blk_start=blk_start, blk_dofs=blk_dofs, blk_inv=blk_inv, P=P,
-                  S=np.ascontiguousarray(system.B.T @ P), rho_inf=rho_inf, h_ptr=h_ptr, h_idx=h_idx, h_val=h_val,
-                  a_val=a_val)
+        s0, s1 = blk_start[b], blk_start[b + 1]
+        P[s0:s1] = blk_inv[b, : s1 - s0, : s1 - s0] @ B[s0:s1]
+    h_ptr, h_idx, h_val, a_val = history_operator(K, Ct, M, dt, rho_inf)
+    L = system.links
+
+    def moved(dofs):
+        return np.where(dofs >= 0, where[np.maximum(dofs, 0)], -1).astype(np.int64)
+
+    arrays = dict(perm=perm, blk_start=blk_start, blk_inv=blk_inv, P=P, PT=np.ascontiguousarray(P.T),
+                  p_ranges=column_ranges(P, blk_start), S=np.ascontiguousarray(B.T @ P), rho_inf=rho_inf,
+                  h_ptr=h_ptr, h_idx=h_idx, h_val=h_val, a_val=a_val, f_const=a.f_gravity[perm],
+                  dof_a=moved(L.dof_a), dof_b=moved(L.dof_b), exc_dofs=moved(system.exc_dofs), where=where)
     system.dt = dt
     system.steps_per_revolution = steps_per_revolution
     system.step_arrays = arrays
