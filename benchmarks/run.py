@@ -1,7 +1,8 @@
 """Speed of rotorstudy on this machine: prints a table and writes results/benchmarks/benchmark.json.
 
-    python benchmarks/run.py            # steps, forces, one chunk, solve_ivp baseline, memory
-    python benchmarks/run.py --scaling  # also -j1 against -j2 on a reduced study (a few minutes)
+    python benchmarks/run.py            # steps, forces, one chunk, solve_ivp baseline, memory (~4 min;
+                                        # the Radau reference of the baseline alone ~2 min)
+    python benchmarks/run.py --scaling  # also -j1 against -j2 on a reduced study (~2 min more)
 
 All numbers are medians of repeated measurements taken side by side in this run.
 """

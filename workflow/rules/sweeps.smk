@@ -14,7 +14,7 @@ rule sweep_chunk:
         first_transient=config["sweep"]["first_transient_revolutions"],
         classification=config["sweep"].get("classification", {}),
     resources:
-        # measured: about 0.6 s per speed on one core; ask for 12 s per speed, at least 10 min
+        # measured: about 0.4 s per speed on one core; ask for 12 s per speed, at least 10 min
         runtime=lambda wc: max(10, int(np.ceil(0.2 * len(chunk_speeds(config, wc.branch, int(wc.chunk)))))),
         mem_mb=1000,
     log:
