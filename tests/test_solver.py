@@ -108,6 +108,31 @@ def test_matches_independent_stiff_solver(paper_system_short):
     assert err < 0.02 * np.abs(ref.y[rotor, -1] - y0[rotor]).max()
 
 
+def test_block_order_inverse_is_the_dense_inverse(paper_system_short):
+    """The effective matrix splits into rotor1, rotor2 and the static structure's two planes;
+    the block inverses are the dense inverse, and P = A^-1 B touches only two blocks per link."""
+    from rotorstudy.solver.generalized_alpha import effective_matrix
+
+    s = paper_system_short
+    sa = s.step_arrays
+    a = s.assembly
+    perm, starts = sa["perm"], sa["blk_start"]
+    assert sorted(np.diff(starts)) == [32, 32, 44, 44]
+    A = effective_matrix(a.K, s.Ct, a.M, s.dt, sa["rho_inf"])[np.ix_(perm, perm)]
+    inv = np.zeros_like(A)
+    for b in range(len(starts) - 1):
+        s0, s1 = starts[b], starts[b + 1]
+        inv[s0:s1, s0:s1] = sa["blk_inv"][b, : s1 - s0, : s1 - s0]
+    dense = np.linalg.inv(A)
+    assert np.abs(inv - dense).max() <= 1e-12 * np.abs(dense).max()
+    P = dense @ s.B[perm]
+    assert np.abs(sa["PT"].T - P).max() <= 1e-12 * np.abs(P).max()
+    for j, (r0, r1, r2, r3) in enumerate(sa["p_ranges"]):
+        outside = np.ones(len(perm), bool)
+        outside[r0:r1] = outside[r2:r3] = False
+        assert np.all(P[outside, j] == 0.0)
+
+
 @pytest.mark.parametrize("rpm, rub", [(6300.0, False), (8400.0, False), (42300.0, True)])
 def test_step_refinement_peak_to_peak(rpm, rub):
     """Halving dt changes the steady peak-to-peak amplitude of nodes 5 and 14 by less than 0.5 %."""

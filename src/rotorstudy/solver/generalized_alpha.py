@@ -22,8 +22,9 @@ from step to step. One step reduces to
     A = K + gamma/(beta dt) Ct + (1-alpha_m)/((1-alpha_f) beta dt^2) M,
 
 so ``q1 = q_lin + P g1`` with ``q_lin = A^-1 rhs`` (one sparse product of
-``M``, ``Ct`` and ``K`` on their common pattern and one dense product with
-the pre-computed ``A^-1``) and ``P = A^-1 B``. Only the ``2 L`` link
+``M`` and ``Ct`` on their common pattern, :func:`history_operator`, and
+small dense products with the pre-computed inverses of the diagonal blocks
+of ``A``, :func:`block_order`) and ``P = A^-1 B``. Only the ``2 L`` link
 coordinates are unknown: ``r1 = B^T q_lin + S g(r1, rd1, t1)`` with
 ``S = B^T P`` and ``rd1`` affine in ``r1``; a Newton iteration with line
 search solves that small system (see :func:`generalized_alpha_run` for the
@@ -36,7 +37,8 @@ from numba import njit
 
 from ..forces.links import link_forces, link_phases
 
-# Newton acceptance: floor of the contraction estimate, and the steps it is trusted for
+# Newton stopping test: floor of the contraction estimate, and the steps a measured one is
+# trusted for (0.01 instead of 0.1 accepted errors that made Newton struggle at 6300 rpm)
 THETA_MIN = 0.1
 CHECK_EVERY = 8
 
