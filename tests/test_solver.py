@@ -183,3 +183,24 @@ def test_vc_vibration_peaks_where_eq30_puts_them():
         near = (f > 0.5 * f_vc) & (f < 1.5 * f_vc) & ~band
         # a clear peak at the VC frequency, above everything else in +-50 % around it
         assert amp[band, j].max() > 3.0 * amp[near, j].max(), (node, f[band][np.argmax(amp[band, j])])
+
+
+def test_block_solves_match_dense_solve_for_small_and_large_blocks():
+    """Blocks up to 64 DOFs go through a vectorised loop, larger ones through BLAS."""
+    from rotorstudy.solver.generalized_alpha import _block_solve, _block_solve_blas, block_inverse
+
+    rng = np.random.default_rng(5)
+    for sizes in ([20, 30, 12], [100, 20]):
+        starts = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+        A = np.zeros((starts[-1], starts[-1]))
+        for s0, s1 in zip(starts[:-1], starts[1:]):
+            A[s0:s1, s0:s1] = rng.normal(size=(s1 - s0, s1 - s0)) + 10 * np.eye(s1 - s0)
+        blocks = block_inverse(A, starts)
+        rhs = rng.normal(size=starts[-1])
+        expected = np.linalg.solve(A, rhs)
+        out = np.zeros_like(rhs)
+        if max(sizes) > 64:
+            _block_solve_blas(starts, blocks, rhs, out, np.zeros(blocks.shape[1]), np.zeros(blocks.shape[1]))
+        else:
+            _block_solve(starts, blocks, rhs, out)
+        assert np.allclose(out, expected, rtol=1e-12, atol=1e-14)
