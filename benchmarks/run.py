@@ -113,7 +113,8 @@ def solve_ivp_baseline(rpm=10800.0, revolutions=2.0, settle_revolutions=40, samp
     largest deviation from the reference at ``samples_per_revolution`` instants
     per revolution over nodes 5 and 14 (x, y), relative to the reference's
     peak-to-peak over the window. Our integrator runs at 256 (the study's
-    setting) and 512 to 4096 steps per revolution: its error falls as dt^2.
+    setting) and 512 to 4096 steps per revolution: its error falls about as
+    dt^2 until the Newton tolerance (1e-10 m, ~1e-5 of the response) floors it.
     """
     from scipy.integrate import solve_ivp
 
@@ -166,7 +167,8 @@ def solve_ivp_baseline(rpm=10800.0, revolutions=2.0, settle_revolutions=40, samp
         t_run, _ = median_time(run, 3)
         ours[steps] = dict(wall_s=t_run, relative_error=error(run()[every - 1::every].T))
     t_ours = ours[256]["wall_s"]
-    return dict(window_s=float(t_eval[-1] - t0), rpm=rpm, start=f"on the attractor after {settle_revolutions} revolutions",
+    return dict(window_s=float(t_eval[-1] - t0), rpm=rpm,
+                start=f"on the attractor after {settle_revolutions} revolutions",
                 reference="scipy Radau rtol 1e-10 atol 1e-15", reference_wall_s=t_ref,
                 rk45_wall_s=t_rk, rk45_rhs_evaluations=int(rk.nfev), rk45_relative_error=error(rk.y[watch]),
                 rotorstudy_wall_s=t_ours, rotorstudy_steps_per_revolution=256, speedup=t_rk / t_ours,

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import hashlib
 import os
+from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
 
 # One BLAS thread: the integrator's matrix-vector products are far too small to
 # gain from threads, and OpenBLAS's idle threads spin on the core that the
@@ -10,8 +12,6 @@ import os
 # imported; the Snakefile and the benchmark set it for their processes too.
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
-from importlib.metadata import PackageNotFoundError, version
-from pathlib import Path
 
 try:
     __version__ = version("rotorstudy")

@@ -435,5 +435,5 @@ def rub_kernel(x, y, blade_angle, n_blades, k_c, friction, gap, depth, angle, ha
     The integrator calls :func:`rub_at_phase` with stored tables and constants.
     """
     dirs = element_directions(n_blades).reshape(1, n_blades, 5)
-    return rub_at_phase(x, y, math.cos(blade_angle), math.sin(blade_angle), dirs, 0, n_blades, k_c, friction, gap, depth, half_width, math.cos(angle), math.sin(angle),
-                        math.cos(half_width), spin_sign)
+    return rub_at_phase(x, y, math.cos(blade_angle), math.sin(blade_angle), dirs, 0, n_blades, k_c, friction, gap,
+                        depth, half_width, math.cos(angle), math.sin(angle), math.cos(half_width), spin_sign)

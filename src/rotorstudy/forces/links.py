@@ -19,7 +19,7 @@ The relative coordinate of link ``l`` is ``r[2l:2l+2]`` (first body minus
 second body) and its velocity ``rd[2l:2l+2]``; ``omegas[s]`` is the spin
 speed of spool ``s`` in rad/s. An evaluation at time ``t`` is
 :func:`link_phases` (the direction of each link's first rolling element or
-blade: one ``cos``/``sin`` pair per link) followed by :func:`link_forces`;
+blade: one ``cos``/``sin`` pair per distinct angle) followed by :func:`link_forces`;
 the integrator calls the first once per time step and the second once per
 Newton iteration.
 """
@@ -85,20 +85,17 @@ def link_phases(t, kinds, params, omegas, phase):
     first link of its angle (:func:`share_phases`).
     """
     for l in range(kinds.shape[0]):
-        if kinds[l] == BEARING:
-            ang = omegas[int(params[l, 5])] * params[l, 4] * t
-        elif kinds[l] == RUB:
-            ang = 2.0 * np.pi / params[l, 0] + omegas[int(params[l, 7])] * t
-        else:
+        src = int(params[l, PHASE_SOURCE])
+        if kinds[l] == SFD:
             phase[l, 0] = 1.0
             phase[l, 1] = 0.0
-            continue
-        src = int(params[l, PHASE_SOURCE])
-        if src != l:
+        elif src != l:
             phase[l, 0] = phase[src, 0]
             phase[l, 1] = phase[src, 1]
+        elif kinds[l] == BEARING:
+            phase[l, 0], phase[l, 1] = cos_sin(omegas[int(params[l, 5])] * params[l, 4] * t)
         else:
-            phase[l, 0], phase[l, 1] = cos_sin(ang)
+            phase[l, 0], phase[l, 1] = cos_sin(2.0 * np.pi / params[l, 0] + omegas[int(params[l, 7])] * t)
 
 
 @njit(cache=True, _nrt=False)

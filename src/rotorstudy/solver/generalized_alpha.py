@@ -219,8 +219,9 @@ def effective_matrix(K, Ct, M, dt, rho_inf):
     return K + gamma / (beta * dt) * Ct + (1.0 - am) / ((1.0 - af) * beta * dt * dt) * M
 
 
-def history_operator(K, Ct, M, dt, rho_inf):
-    """``M``, ``Ct`` and ``A`` on one sparse pattern, for the step's right-hand side.
+def history_operator(K, Ct, M, A, rho_inf):
+    """``M``, ``Ct`` and the effective matrix ``A`` on one sparse pattern, for the step's
+    right-hand side.
 
     With ``K q0 = A q0 - c_v Ct q0 - c_m M q0`` (``A = K + c_v Ct + c_m M``,
     :func:`effective_matrix`) the history ``[M u + Ct w - alpha_f K q0] / (1 - alpha_f)``
@@ -238,7 +239,6 @@ def history_operator(K, Ct, M, dt, rho_inf):
     import scipy.sparse as sp
 
     am, af, gamma, beta = alpha_parameters(rho_inf)
-    A = effective_matrix(K, Ct, M, dt, rho_inf)
     blocks = [sp.csr_matrix(M) / (1.0 - af), sp.csr_matrix(Ct) / (1.0 - af), sp.csr_matrix(A)]
     pattern = (abs(sp.csr_matrix(M)) + abs(sp.csr_matrix(Ct)) + abs(sp.csr_matrix(K))).tocsr()
     pattern.sort_indices()
@@ -587,8 +587,10 @@ def generalized_alpha_run(
                 for l in range(nl):
                     dx = delta[2 * l]
                     dy = delta[2 * l + 1]
-                    g[2 * l] += (kmat[l, 0, 0] + cv * dmat[l, 0, 0]) * dx + (kmat[l, 0, 1] + cv * dmat[l, 0, 1]) * dy
-                    g[2 * l + 1] += (kmat[l, 1, 0] + cv * dmat[l, 1, 0]) * dx + (kmat[l, 1, 1] + cv * dmat[l, 1, 1]) * dy
+                    g[2 * l] += ((kmat[l, 0, 0] + cv * dmat[l, 0, 0]) * dx
+                                 + (kmat[l, 0, 1] + cv * dmat[l, 0, 1]) * dy)
+                    g[2 * l + 1] += ((kmat[l, 1, 0] + cv * dmat[l, 1, 0]) * dx
+                                     + (kmat[l, 1, 1] + cv * dmat[l, 1, 1]) * dy)
                 for i in range(m2):
                     r[i] -= delta[i]
                 converged = True

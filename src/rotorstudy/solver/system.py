@@ -32,7 +32,7 @@ class LinkTable:
     dof_a: np.ndarray  # (2L,)
     dof_b: np.ndarray  # (2L,)
     bound: np.ndarray  # (2L,)
-    dirs: np.ndarray  # (L, n_max, 2) element directions
+    dirs: np.ndarray  # (L, n_max, 5) element direction tables (forces.links.direction_table)
 
     @property
     def n(self) -> int:
@@ -239,27 +239,28 @@ def set_time_step(system: System, steps_per_revolution: int) -> None:
     dt = period / steps_per_revolution
     a = system.assembly
     rho_inf = float(system.case.integration["rho_inf"])
-    perm, blk_start = block_order(effective_matrix(a.K, system.Ct, a.M, dt, rho_inf))
+    A = effective_matrix(a.K, system.Ct, a.M, dt, rho_inf)
+    perm, blk_start = block_order(A)
     where = np.empty_like(perm)
     where[perm] = np.arange(len(perm))
 
     def reorder(m):
         return m[np.ix_(perm, perm)]
 
-    M, Ct, K = reorder(a.M), reorder(system.Ct), reorder(a.K)
-    blk_inv = block_inverse(effective_matrix(K, Ct, M, dt, rho_inf), blk_start)
+    M, Ct, K, A = reorder(a.M), reorder(system.Ct), reorder(a.K), reorder(A)
+    blk_inv = block_inverse(A, blk_start)
     B = system.B[perm]
     P = np.zeros_like(B)
     for b in range(len(blk_start) - 1):
         s0, s1 = blk_start[b], blk_start[b + 1]
         P[s0:s1] = blk_inv[b, : s1 - s0, : s1 - s0] @ B[s0:s1]
-    h_ptr, h_idx, h_val, a_val = history_operator(K, Ct, M, dt, rho_inf)
+    h_ptr, h_idx, h_val, a_val = history_operator(K, Ct, M, A, rho_inf)
     L = system.links
 
     def moved(dofs):
         return np.where(dofs >= 0, where[np.maximum(dofs, 0)], -1).astype(np.int64)
 
-    arrays = dict(perm=perm, blk_start=blk_start, blk_inv=blk_inv, P=P, PT=np.ascontiguousarray(P.T),
+    arrays = dict(perm=perm, blk_start=blk_start, blk_inv=blk_inv, PT=np.ascontiguousarray(P.T),
                   p_ranges=column_ranges(P, blk_start), S=np.ascontiguousarray(B.T @ P), rho_inf=rho_inf,
                   h_ptr=h_ptr, h_idx=h_idx, h_val=h_val, a_val=a_val, f_const=a.f_gravity[perm],
                   dof_a=moved(L.dof_a), dof_b=moved(L.dof_b), exc_dofs=moved(system.exc_dofs), where=where)
