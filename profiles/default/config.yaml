@@ -2,6 +2,10 @@
 cores: 2
 rerun-incomplete: true
 printshellcmds: false
+# Snakemake's default ILP scheduler runs the CBC solver (two threads, up to 10 s) at every
+# scheduling round; on this DAG (116 jobs, no temp files, no priorities) it took a fifth of
+# the full study's CPU time, on the cores the jobs need. Greedy picks the same jobs here.
+scheduler: greedy
 default-resources:
   mem_mb: 1000
   runtime: 10
