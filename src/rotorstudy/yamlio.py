@@ -11,7 +11,12 @@ import re
 import yaml
 
 
-class NumberLoader(yaml.SafeLoader):
+# libyaml's parser when PyYAML has it (the wheels do): the engine file parses in 25 ms
+# instead of 240 ms, which every job pays
+_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+class NumberLoader(_SAFE_LOADER):
     """A safe loader that reads ``1e10``, ``1.5e10`` and ``-2E-5`` as floats."""
 
 

@@ -30,7 +30,7 @@ class EngineError(ValueError):
 
 def _schema() -> dict:
     text = resources.files("rotorstudy.engine").joinpath("engine.schema.yaml").read_text()
-    return yaml.safe_load(text)
+    return load_yaml(text)
 
 
 def _key_path(path) -> str:
