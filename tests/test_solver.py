@@ -204,3 +204,18 @@ def test_block_solves_match_dense_solve_for_small_and_large_blocks():
         else:
             _block_solve(starts, blocks, rhs, out)
         assert np.allclose(out, expected, rtol=1e-12, atol=1e-14)
+
+
+def test_system_at_a_new_speed_like_a_fresh_build():
+    """``build_system(..., like=)`` (what a sweep does) equals building the case afresh at that speed."""
+    case = case_from_dict(dict(PAPER, rub=dict(enabled=True)))
+    first = build_system(case, 9000.0)
+    reused = build_system(case, 21000.0, engine=first.engine, like=first)
+    fresh = build_system(case, 21000.0, engine=first.engine)
+    assert reused.assembly is first.assembly  # the speed-independent parts are shared
+    np.testing.assert_array_equal(reused.links.params, fresh.links.params)  # incl. rub reference positions
+    np.testing.assert_array_equal(reused.Ct, fresh.Ct)
+    assert not np.array_equal(reused.Ct, first.Ct)  # the gyroscopic part follows the speed
+    assert reused.dt == fresh.dt
+    for key, value in fresh.step_arrays.items():
+        np.testing.assert_array_equal(reused.step_arrays[key], value, err_msg=key)

@@ -172,20 +172,15 @@ def build_system(case: Case, rpm: float, engine: Engine | None = None, like: Sys
         raise CaseError(f"{case.source_path}: speed: {rpm!r} rpm; allowed: > 0")
     if engine is None:
         engine = load_engine(case.engine_path, overrides=case.engine_overrides())
-    try:
-        assembly = assemble(engine, bearings_linear=case.variant == "linear", spring_overrides=case.springs)
-    except KeyError as exc:
-        raise CaseError(f"{case.source_path}: supports.springs: {exc.args[0]}") from exc
+    if like is not None and like.case is case and like.engine is engine:
+        # the same case at another speed: the matrices, the links and their rub
+        # reference positions do not depend on speed
+        assembly, links, B = like.assembly, like.links, like.B
+    else:
+        assembly, links, B = _speed_independent_parts(case, engine)
     speeds = spool_speeds(engine, rpm, case.speed_ratio)
     omegas = np.array([speeds[s] for s in engine.spools])
     Ct = assembly.C + assembly.gyroscopic(speeds)
-    links = _link_table(engine, assembly, case)
-    n = assembly.dofs.n
-    B = np.zeros((n, 2 * links.n))
-    for j, (ia, ib) in enumerate(zip(links.dof_a, links.dof_b)):
-        B[ia, j] += 1.0
-        if ib >= 0:
-            B[ib, j] -= 1.0
     exc_dofs, exc_amp, exc_omega, exc_phase = [], [], [], []
     for i, u in enumerate(case.unbalance):
         node = u["node"]
@@ -207,13 +202,30 @@ def build_system(case: Case, rpm: float, engine: Engine | None = None, like: Sys
         exc_amp=np.array(exc_amp, dtype=float), exc_omega=np.array(exc_omega, dtype=float),
         exc_phase=np.array(exc_phase, dtype=float),
     )
-    if like is not None and like.links.names == links.names:
+    if like is not None and like.links is links:
+        pass
+    elif like is not None and like.links.names == links.names:
         rubs = links.kinds == RUB
         links.params[rubs, 8:10] = like.links.params[rubs, 8:10]
     else:
         centre_rubs_on_static_position(system)
     set_time_step(system, steps_per_revolution(case, rpm))
     return system
+
+
+def _speed_independent_parts(case: Case, engine: Engine):
+    """The case's assembled matrices, its link table and the link map ``B`` (DOFs x 2 links)."""
+    try:
+        assembly = assemble(engine, bearings_linear=case.variant == "linear", spring_overrides=case.springs)
+    except KeyError as exc:
+        raise CaseError(f"{case.source_path}: supports.springs: {exc.args[0]}") from exc
+    links = _link_table(engine, assembly, case)
+    B = np.zeros((assembly.dofs.n, 2 * links.n))
+    for j, (ia, ib) in enumerate(zip(links.dof_a, links.dof_b)):
+        B[ia, j] += 1.0
+        if ib >= 0:
+            B[ib, j] -= 1.0
+    return assembly, links, B
 
 
 def steps_per_revolution(case: Case, rpm: float) -> int:
