@@ -113,8 +113,9 @@ def solve_ivp_baseline(rpm=10800.0, revolutions=2.0, settle_revolutions=40, samp
     largest deviation from the reference at ``samples_per_revolution`` instants
     per revolution over nodes 5 and 14 (x, y), relative to the reference's
     peak-to-peak over the window. Our integrator runs at 256 (the study's
-    setting) and 512 to 4096 steps per revolution: its error falls about as
-    dt^2 until the Newton tolerance (1e-10 m, ~1e-5 of the response) floors it.
+    setting) to 65536 steps per revolution, to find what it costs at RK45's
+    accuracy. RK45 also runs at rtol 1e-3: its step is set by the stiff contact
+    modes (stability), not by the tolerance, so it costs the same.
     """
     from scipy.integrate import solve_ivp
 
@@ -141,18 +142,23 @@ def solve_ivp_baseline(rpm=10800.0, revolutions=2.0, settle_revolutions=40, samp
     t_start = time.perf_counter()
     ref = solve_ivp(rhs, (t0, t_eval[-1]), y0, method="Radau", rtol=1e-10, atol=1e-15, t_eval=t_eval)
     t_ref = time.perf_counter() - t_start
-    t_start = time.perf_counter()
-    rk = solve_ivp(rhs, (t0, t_eval[-1]), y0, method="RK45", rtol=1e-6, atol=1e-12, t_eval=t_eval)
-    t_rk = time.perf_counter() - t_start
     x_ref = ref.y[watch]
     scale = np.ptp(x_ref, axis=1).max()
 
     def error(x):
         return float(np.abs(x - x_ref).max() / scale)
 
+    rk45 = {}
+    for rtol in (1e-6, 1e-3):
+        t_start = time.perf_counter()
+        rk = solve_ivp(rhs, (t0, t_eval[-1]), y0, method="RK45", rtol=rtol, atol=rtol * 1e-6, t_eval=t_eval)
+        rk45[f"{rtol:g}"] = dict(wall_s=time.perf_counter() - t_start, rhs_evaluations=int(rk.nfev),
+                                 relative_error=error(rk.y[watch]))
+    t_rk = rk45["1e-06"]["wall_s"]
+
     start = State(t0, st.q.copy(), st.v.copy(), s.acceleration(st.q, st.v, t0))
     ours = {}
-    for steps in (256, 512, 1024, 2048, 4096):
+    for steps in (256, 1024, 4096, 16384, 65536):
         set_time_step(s, steps)
         n_steps = int(round(revolutions * steps))
         every = steps // samples_per_revolution
@@ -167,13 +173,18 @@ def solve_ivp_baseline(rpm=10800.0, revolutions=2.0, settle_revolutions=40, samp
         t_run, _ = median_time(run, 3)
         ours[steps] = dict(wall_s=t_run, relative_error=error(run()[every - 1::every].T))
     t_ours = ours[256]["wall_s"]
+    rk_error = rk45["1e-06"]["relative_error"]
+    as_accurate = [k for k, v in ours.items() if v["relative_error"] <= rk_error]
     return dict(window_s=float(t_eval[-1] - t0), rpm=rpm,
                 start=f"on the attractor after {settle_revolutions} revolutions",
                 reference="scipy Radau rtol 1e-10 atol 1e-15", reference_wall_s=t_ref,
-                rk45_wall_s=t_rk, rk45_rhs_evaluations=int(rk.nfev), rk45_relative_error=error(rk.y[watch]),
+                rk45_wall_s=t_rk, rk45_rhs_evaluations=rk45["1e-06"]["rhs_evaluations"], rk45_relative_error=rk_error,
+                rk45_by_rtol=rk45,
                 rotorstudy_wall_s=t_ours, rotorstudy_steps_per_revolution=256, speedup=t_rk / t_ours,
                 rotorstudy_relative_error=ours[256]["relative_error"],
-                rotorstudy_by_steps={str(k): v for k, v in ours.items()})
+                rotorstudy_by_steps={str(k): v for k, v in ours.items()},
+                speedup_at_equal_accuracy=t_rk / ours[as_accurate[0]]["wall_s"] if as_accurate else None,
+                rotorstudy_best_relative_error=min(v["relative_error"] for v in ours.values()))
 
 
 def peak_memory_of_chunk():
@@ -244,9 +255,14 @@ def main():
     print(f"{'rotorstudy wall (s), same window':<44} {b['rotorstudy_wall_s']:>14.4f}")
     print(f"{'speed-up over RK45':<44} {b['speedup']:>14.1f}")
     print(f"{'RK45 relative error vs Radau reference':<44} {b['rk45_relative_error']:>14.2e}")
+    loose = b["rk45_by_rtol"]["0.001"]
+    print(f"{'RK45 rtol 1e-3: wall (s), error':<44} {loose['wall_s']:>14.3f} {loose['relative_error']:>8.2e}")
     for steps, d in b["rotorstudy_by_steps"].items():
         label = f"rotorstudy {steps} steps/rev: error, speed-up"
         print(f"{label:<44} {d['relative_error']:>14.2e} {b['rk45_wall_s'] / d['wall_s']:>8.1f}")
+    eq = b["speedup_at_equal_accuracy"]
+    print(f"{'speed-up over RK45 at equal accuracy':<44} "
+          + (f"{eq:>14.1f}" if eq else f"{'none':>14} (best rotorstudy error {b['rotorstudy_best_relative_error']:.1e})"))
     print(f"{'peak memory of one chunk job (MiB)':<44} {res['peak_memory_chunk_mib']:>14.1f}")
     if args.scaling:
         sc = res["scaling"]
