@@ -114,8 +114,12 @@ def solve_ivp_baseline(rpm=10800.0, revolutions=2.0, settle_revolutions=40, samp
     per revolution over nodes 5 and 14 (x, y), relative to the reference's
     peak-to-peak over the window. Our integrator runs at 256 (the study's
     setting) to 65536 steps per revolution, to find what it costs at RK45's
-    accuracy. RK45 also runs at rtol 1e-3: its step is set by the stiff contact
-    modes (stability), not by the tolerance, so it costs the same.
+    accuracy: its error falls as dt^2 to ~1e-6 at 16384 steps/rev; beyond that
+    round-off takes over, growing as dt^-2 (the acceleration update
+    ``a = (q1 - q_hat) / (beta dt^2)`` cancels: ~5e-7 at 65536, ~7e-6 at 262144
+    steps/rev measured against each other). RK45 also runs at rtol 1e-3: its
+    step is set by the stiff contact modes (stability), not by the tolerance,
+    so it costs the same.
     """
     from scipy.integrate import solve_ivp
 
