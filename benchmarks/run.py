@@ -94,15 +94,20 @@ def force_cost(system, n=200000):
     return out
 
 
-def chunk_cost():
+def chunk_cost(repeat=3):
+    """Median wall time of one sweep chunk, its speeds, and the integrator steps it takes."""
+    from rotorstudy.solver.system import steps_per_revolution
     from rotorstudy.study import sweep_chunk
 
     doc = dict(BASE, supports=dict(BASE["supports"], springs=GROUP2), rub=dict(enabled=True),
                integration=dict(transient_revolutions=40, record_revolutions=48))
     rpms = list(6300.0 + 150.0 * np.arange(16) + 150.0 * 16 * 4)  # the fifth chunk of a sweep
-    t0 = time.perf_counter()
-    sweep_chunk(doc, rpms, 150.0, "benchmark")
-    return time.perf_counter() - t0, rpms
+    first_transient = 150.0
+    case = case_from_dict(doc)
+    steps = sum(steps_per_revolution(case, rpm) * ((first_transient if i == 0 else 40) + 48)
+                for i, rpm in enumerate(rpms))
+    med, _ = median_time(lambda: sweep_chunk(doc, rpms, first_transient, "benchmark"), repeat)
+    return med, rpms, int(steps)
 
 
 def solve_ivp_baseline(rpm=10800.0, revolutions=2.0, settle_revolutions=40, samples_per_revolution=64):
@@ -195,7 +200,7 @@ def peak_memory_of_chunk():
     code = (
         "import resource, sys; sys.path.insert(0, %r)\n"
         "from benchmarks.run import chunk_cost\n"
-        "chunk_cost()\n"
+        "chunk_cost(repeat=1)\n"
         "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n" % str(ROOT)
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
@@ -234,8 +239,9 @@ def main():
     res["integrator_step"] = steps
     res["force_evaluation_us"] = force_cost(system)
     res["force_evaluation_links"] = "6 bearings x 18 elements, 4 SFDs, 1 rub x 20 blades"
-    wall, rpms = chunk_cost()
-    res["sweep_chunk"] = dict(speeds=len(rpms), rpm_range=[rpms[0], rpms[-1]], wall_s=wall,
+    wall, rpms, chunk_steps = chunk_cost()
+    res["sweep_chunk"] = dict(speeds=len(rpms), rpm_range=[rpms[0], rpms[-1]], wall_s=wall, steps=chunk_steps,
+                              us_per_step_all_in=1e6 * wall / chunk_steps,
                               note="nonlinear supports Group2 + rub, 40 transient + 48 recorded revolutions per speed, "
                                    "150 at the first")
     res["solve_ivp_baseline"] = solve_ivp_baseline()
@@ -253,6 +259,7 @@ def main():
     print(f"{'us per evaluation of all link forces, new t':<44} {fe['new_time']:>14.3f}")
     print(f"{'us per evaluation, same t (Newton iteration)':<44} {fe['same_time']:>14.3f}")
     print(f"{'s per sweep chunk (16 speeds, with rub)':<44} {wall:>14.2f}")
+    print(f"{'  the same per step (set-up, analysis incl.)':<44} {1e6 * wall / chunk_steps:>14.2f}")
     b = res["solve_ivp_baseline"]
     print(f"{'solve_ivp RK45 wall (s), 2 revs at 10800':<44} {b['rk45_wall_s']:>14.3f}")
     print(f"{'Radau reference wall (s), same window':<44} {b['reference_wall_s']:>14.3f}")
