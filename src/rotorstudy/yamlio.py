@@ -11,8 +11,8 @@ import re
 import yaml
 
 
-# libyaml's parser when PyYAML has it (the wheels do): the engine file parses in 25 ms
-# instead of 240 ms, which every job pays
+# libyaml's parser when PyYAML has it (the wheels do): it reads the engine file, which
+# every job reads, in 11 ms instead of 75 ms
 _SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 

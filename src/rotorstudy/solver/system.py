@@ -165,8 +165,10 @@ def build_system(case: Case, rpm: float, engine: Engine | None = None, like: Sys
     engine : Engine, optional
         Already loaded engine with the case's overrides (saves re-reading).
     like : System, optional
-        The same case at another speed: its rub reference positions (static,
-        so independent of speed) are reused instead of solved again.
+        The same case at another speed: its speed-independent parts (assembly,
+        link table, ``B``, rub reference positions) are shared instead of
+        built again. A system of another case with the same links lends only
+        its rub reference positions (static, so independent of speed).
     """
     if not rpm > 0:
         raise CaseError(f"{case.source_path}: speed: {rpm!r} rpm; allowed: > 0")
@@ -202,13 +204,11 @@ def build_system(case: Case, rpm: float, engine: Engine | None = None, like: Sys
         exc_amp=np.array(exc_amp, dtype=float), exc_omega=np.array(exc_omega, dtype=float),
         exc_phase=np.array(exc_phase, dtype=float),
     )
-    if like is not None and like.links is links:
-        pass
-    elif like is not None and like.links.names == links.names:
+    if like is None or like.links.names != links.names:
+        centre_rubs_on_static_position(system)
+    elif like.links is not links:
         rubs = links.kinds == RUB
         links.params[rubs, 8:10] = like.links.params[rubs, 8:10]
-    else:
-        centre_rubs_on_static_position(system)
     set_time_step(system, steps_per_revolution(case, rpm))
     return system
 
