@@ -1,6 +1,6 @@
 """Speed of rotorstudy on this machine: prints a table and writes results/benchmarks/benchmark.json.
 
-    python benchmarks/run.py            # steps, forces, one chunk, solve_ivp baseline, memory (~4 min;
+    python benchmarks/run.py            # steps, forces, one chunk, solve_ivp baseline, memory (~5 min;
                                         # the Radau reference of the baseline alone ~2 min)
     python benchmarks/run.py --scaling  # also -j1 against -j2 on a reduced study (~2 min more)
 
