@@ -123,15 +123,18 @@ def bifurcation_figure(ds, node: int, spool: str, fig_name: str, description: st
         p = ds[var].sel(branch=b, node=node, direction="y").values * 1e6  # (rpm, sample)
         speed = ds[f"rpm_{spool}"].sel(branch=b).values
         codes = ds["regime_code"].sel(branch=b, node=node).values if "regime_code" in ds else np.zeros(len(speed), int)
-        for i in range(len(speed)):
-            label = REGIMES[int(codes[i])] if "regime_code" in ds else "period-1"
-            pts = p[i][np.isfinite(p[i])]
+        labels = np.array([REGIMES[int(c)] if "regime_code" in ds else "period-1" for c in codes])
+        hollow = str(b) == "down"
+        # one artist per regime and branch (one per speed made drawing and saving slow)
+        for label in [r for r in REGIMES if r in labels] + sorted(set(labels) - set(REGIMES)):
+            rows = labels == label
+            x = np.broadcast_to(speed[rows, None], p[rows].shape)
+            ok = np.isfinite(p[rows])
             col = REGIME_COLOURS.get(label, "k")
-            hollow = str(b) == "down"
-            ax.plot(np.full(len(pts), speed[i]), pts, "o", ms=1.6, mfc="none" if hollow else col, mec=col, mew=0.5,
+            ax.plot(x[ok], p[rows][ok], "o", ms=1.6, mfc="none" if hollow else col, mec=col, mew=0.5,
                     label=None if label in seen else label)
             if label == "diverged":
-                ax.plot([speed[i]], [np.nanmean(p) if np.isfinite(p).any() else 0.0], "mx", ms=6)
+                ax.plot(speed[rows], np.full(rows.sum(), np.nanmean(p) if np.isfinite(p).any() else 0.0), "mx", ms=6)
             seen.add(label)
     ax.set_xlabel(f"{spool} speed (rpm)")
     ax.set_ylabel(f"node {node} y at the Poincare section (um)")
