@@ -219,3 +219,44 @@ def test_system_at_a_new_speed_like_a_fresh_build():
     assert reused.dt == fresh.dt
     for key, value in fresh.step_arrays.items():
         np.testing.assert_array_equal(reused.step_arrays[key], value, err_msg=key)
+
+
+def test_step_kernels_match_dense_linear_algebra(paper_system_short):
+    """The step's sparse history product, ``A q``, ``P g`` by column ranges and the small LU
+    against their dense NumPy twins on the paper's engine (block order)."""
+    from rotorstudy.solver.generalized_alpha import (_add_columns, _effective_product, _history_product,
+                                                     _lu_factor, _lu_solve, alpha_parameters, effective_matrix,
+                                                     history_operator)
+
+    s = paper_system_short
+    sa, a = s.step_arrays, s.assembly
+    perm = sa["perm"]
+    M, Ct, K = (m[np.ix_(perm, perm)] for m in (a.M, s.Ct, a.K))
+    A = effective_matrix(K, Ct, M, s.dt, sa["rho_inf"])
+    ptr, idx, val, a_val = history_operator(K, Ct, M, A, sa["rho_inf"])
+    _, af, _, _ = alpha_parameters(sa["rho_inf"])
+    rng = np.random.default_rng(11)
+    n = len(perm)
+    uw, q, f = rng.normal(size=(n, 2)), rng.normal(size=n), rng.normal(size=n)
+    aq = np.zeros(n)
+    _effective_product(ptr, idx, a_val, q, aq)
+    assert np.allclose(aq, A @ q, rtol=1e-12, atol=1e-12 * np.abs(A @ q).max())
+    out = np.zeros(n)
+    _history_product(ptr, idx, val, uw, aq, 0.3, f, 0.7, out)
+    expected = (M @ uw[:, 0] + Ct @ uw[:, 1]) / (1.0 - af) - 0.3 * (A @ q) + 0.7 * f
+    assert np.allclose(out, expected, rtol=1e-12, atol=1e-12 * np.abs(expected).max())
+
+    g = rng.normal(size=s.B.shape[1])
+    base = rng.normal(size=n)
+    out = base.copy()
+    _add_columns(sa["PT"], sa["p_ranges"], g, out)
+    expected = base + sa["PT"].T @ g
+    assert np.allclose(out, expected, rtol=1e-12, atol=1e-12 * np.abs(expected).max())
+
+    J = rng.normal(size=(22, 22))
+    J[0, 0] = 0.0  # needs a row exchange
+    rhs = rng.normal(size=22)
+    lu, piv, x = J.copy(), np.zeros(22, dtype=np.int64), rhs.copy()
+    _lu_factor(lu, piv, np.empty(22))
+    _lu_solve(lu, piv, x)
+    assert np.allclose(x, np.linalg.solve(J, rhs), rtol=1e-10, atol=1e-12)
