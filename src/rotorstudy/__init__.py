@@ -19,11 +19,16 @@ except PackageNotFoundError:  # running from a source tree without installation
     __version__ = "0.0.0+unknown"
 
 
+#: the subpackages that hold the Numba kernels and everything they call
+KERNEL_PACKAGES = ("forces", "solver")
+
+
 def _source_hash(root: Path | None = None) -> str:
-    """Hash of the Python sources under ``root`` (default: this package)."""
+    """Hash of the Python sources of :data:`KERNEL_PACKAGES` under ``root`` (default: this
+    package): an edit elsewhere (plots, the CLI) does not recompile the kernels."""
     root = Path(__file__).parent if root is None else Path(root)
     h = hashlib.sha256()
-    for path in sorted(root.rglob("*.py")):
+    for path in sorted(p for sub in KERNEL_PACKAGES for p in (root / sub).rglob("*.py")):
         h.update(path.relative_to(root).as_posix().encode())
         h.update(path.read_bytes())
     return h.hexdigest()[:16]
@@ -51,3 +56,11 @@ def _set_numba_cache_dir() -> None:
 
 
 _set_numba_cache_dir()
+
+
+def kernels_compiled() -> bool:
+    """Whether this source version's Numba kernels are in the cache already (if not, the
+    first run compiles them, which takes about a minute)."""
+    cache = Path(os.environ.get("NUMBA_CACHE_DIR", ""))
+    return cache.is_dir() and any(cache.rglob("*.nbi"))
+

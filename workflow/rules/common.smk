@@ -1,22 +1,44 @@
 # Helpers shared by the rules: config validation, code dependency, output lists.
 import glob
+import re
+import sys
 
 import numpy as np
 
-from rotorstudy.study import (all_studies, branches, case_dict, chunk_ids, chunk_speeds, sfd_case_dict, sfd_variants,
+from rotorstudy.study import (ConfigError, all_studies, branches, case_dict, chunk_ids, chunk_speeds, sfd_case_dict, sfd_variants,
                               sweep_settings, validate_config)
 
 from rotorstudy.yamlio import numbers_as_floats
 
 ROOT = Path(workflow.basedir)
 numbers_as_floats(config)  # Snakemake reads YAML 1.1, where 1.0e8 is a string
-validate_config(config, ROOT / "workflow" / "schemas" / "config.schema.yaml",
-                filename=str(workflow.overwrite_configfiles[0]) if workflow.overwrite_configfiles else "config/config.yaml")
+try:
+    validate_config(config, ROOT / "workflow" / "schemas" / "config.schema.yaml",
+                    filename=str(workflow.overwrite_configfiles[0]) if workflow.overwrite_configfiles else "config/config.yaml",
+                    root=ROOT)
+except ConfigError as exc:  # a bad config is the user's to fix: the message, not a traceback
+    sys.exit(f"rotorstudy: the study config has problems; nothing was run:\n{exc}")
 
-# Every rule that computes depends on the package's code and data files, so a
-# change in src/rotorstudy reruns what depends on it (numba caches are not inputs).
-CODE = sorted(glob.glob(str(ROOT / "src" / "rotorstudy" / "**" / "*.py"), recursive=True)
-              + glob.glob(str(ROOT / "src" / "rotorstudy" / "**" / "*.yaml"), recursive=True))
+# Every rule depends on the package code its script runs, so a change in src/rotorstudy reruns
+# what it can change (numba caches are not inputs): the core (engine, forces, solver, analysis,
+# study, io, yamlio) for every rule, and each leaf module (which no core module imports,
+# tests/test_package.py) only for the rules whose scripts import it: an edit of plots.py
+# redraws the figures and recomputes nothing.
+PKG = ROOT / "src" / "rotorstudy"
+LEAF_MODULES = {"plots": ["plots.py"], "comparison": ["comparison.py"], "linear": ["linear.py", "plots.py"],
+                "calibration": ["calibration.py"], "cli": ["cli.py"]}
+_LEAF_FILES = {str(PKG / f) for files in LEAF_MODULES.values() for f in files}
+CORE_CODE = sorted(f for f in glob.glob(str(PKG / "**" / "*.py"), recursive=True)
+                   + glob.glob(str(PKG / "**" / "*.yaml"), recursive=True) if f not in _LEAF_FILES)
+
+
+def code(script):
+    """The package files that a workflow script's results depend on."""
+    text = (ROOT / "workflow" / "scripts" / f"{script}.py").read_text()
+    leaves = {f for mod, files in LEAF_MODULES.items() if re.search(rf"\brotorstudy\.{mod}\b", text) for f in files}
+    return CORE_CODE + sorted(str(PKG / f) for f in leaves)
+
+
 ENGINE = str(ROOT / config["engine"])
 RES = "results"
 STUDIES = all_studies(config)  # the bifurcation studies and those the parameter maps expand into

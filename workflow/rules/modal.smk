@@ -2,7 +2,7 @@
 rule table3:
     input:
         engine=ENGINE,
-        code=CODE,
+        code=code("table3"),
     output:
         table=f"{RES}/tables/table3.csv",
         modes=report(f"{RES}/figures/fig07_modes.png", caption="../report/fig07.rst", category="Linear model"),
@@ -17,7 +17,7 @@ rule table3:
 rule campbell:
     input:
         engine=ENGINE,
-        code=CODE,
+        code=code("campbell"),
     output:
         figure=report(f"{RES}/figures/campbell.png", caption="../report/campbell.rst", category="Linear model"),
         critical=f"{RES}/tables/campbell_crossings.csv",
@@ -35,7 +35,7 @@ rule campbell:
 rule engine_geometry:
     input:
         engine=ENGINE,
-        code=CODE,
+        code=code("engine_geometry"),
     output:
         report(f"{RES}/figures/engine_geometry.png", caption="../report/geometry.rst", category="Linear model"),
     log:
@@ -52,7 +52,7 @@ rule critical_speeds:
         sweeps=[f"{RES}/sweeps/{s}.nc" for s, spec in config["studies"].items()
                 if any(f in spec["figures"] for f in ("fig10a", "fig11a"))],
         campbell=f"{RES}/tables/campbell_crossings.csv",
-        code=CODE,
+        code=code("critical_speeds"),
     output:
         f"{RES}/tables/critical_speeds.csv",
     params:

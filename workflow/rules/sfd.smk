@@ -6,7 +6,7 @@ SFD_SPEEDS = ["resonance", "paper"]
 rule sfd_resonance:
     input:
         engine=ENGINE,
-        code=CODE,
+        code=code("sfd_resonance"),
     output:
         f"{RES}/sfd/{{target}}/resonance.nc",
     wildcard_constraints:
@@ -27,7 +27,7 @@ rule sfd_cases:
     # about as much as one SFD run)
     input:
         engine=ENGINE,
-        code=CODE,
+        code=code("sfd_cases"),
         resonance=lambda wc: [f"{RES}/sfd/{wc.target}/resonance.nc"] if wc.speed == "resonance" else [],
     output:
         [f"{RES}/sfd/{{target}}/{{speed}}/{v}.nc" for v in sfd_variant_names()],
@@ -55,7 +55,7 @@ for _target, _spec in config["sfd"]["targets"].items():
             runs=[f"{RES}/sfd/{_target}/{sp}/{v}.nc" for sp in SFD_SPEEDS for v in sfd_variant_names()],
             resonance=f"{RES}/sfd/{_target}/resonance.nc",
             paper=str(ROOT / "config" / "paper_tables.yaml"),
-            code=CODE,
+            code=code("sfd_table"),
         output:
             table=f"{RES}/tables/{_spec['table']}.csv",
             figures=[report(f"{RES}/figures/{_spec['figure']}{step}.png", caption="../report/sfd.rst",

@@ -2,7 +2,7 @@
 rule sweep_chunk:
     input:
         engine=ENGINE,
-        code=CODE,
+        code=code("sweep_chunk"),
     output:
         f"{RES}/sweeps/{{study}}/{{branch}}_chunk{{chunk}}.nc",
     wildcard_constraints:
@@ -29,7 +29,7 @@ rule gather_sweep:
     input:
         chunks=lambda wc: [f"{RES}/sweeps/{wc.study}/{b}_chunk{c}.nc" for b in branches(config, wc.study)
                            for c in chunk_ids(config, wc.study)],
-        code=CODE,
+        code=code("gather_sweep"),
     output:
         f"{RES}/sweeps/{{study}}.nc",
     params:
@@ -46,7 +46,7 @@ rule bifurcation_figure:
     # the figure and its regime table in one job (each is a second's work; a job's start-up is more)
     input:
         sweep=lambda wc: f"{RES}/sweeps/{figure_study(wc.fig)}.nc",
-        code=CODE,
+        code=code("bifurcation_figure"),
     output:
         figure=report(f"{RES}/figures/{{fig}}.png", caption="../report/bifurcation.rst", category="Bifurcation diagrams"),
         regimes=f"{RES}/tables/regimes_{{fig}}.csv",
@@ -67,7 +67,7 @@ rule regimes_vs_paper:
     input:
         sweeps=[f"{RES}/sweeps/{study}.nc" for study in config["studies"]],
         paper=str(ROOT / "config" / "paper_regimes.yaml"),
-        code=CODE,
+        code=code("regimes_vs_paper"),
     output:
         report(f"{RES}/tables/regimes_vs_paper.md", caption="../report/regimes.rst", category="Regimes"),
     params:
@@ -83,7 +83,7 @@ rule regimes_vs_paper:
 rule steady_states:
     input:
         sweeps=[f"{RES}/sweeps/{study}.nc" for study in STUDIES],
-        code=CODE,
+        code=code("steady_states"),
     output:
         f"{RES}/tables/steady_states.csv",
     log:
@@ -101,7 +101,7 @@ for _map, _spec in (config.get("maps") or {}).items():
             f"map_{_map}"
         input:
             sweeps=map_sweeps(_map),
-            code=CODE,
+            code=code("parameter_map"),
         output:
             figure=report(f"{RES}/figures/{_map}.png", caption="../report/map.rst", category="Parameter maps"),
             table=f"{RES}/tables/{_map}.csv",

@@ -2,7 +2,7 @@
 rule vc_run:
     input:
         engine=ENGINE,
-        code=CODE,
+        code=code("vc_run"),
     output:
         f"{RES}/vc/vc.nc",
     params:
@@ -19,7 +19,7 @@ rule vc_run:
 rule vc_figure:
     input:
         result=f"{RES}/vc/vc.nc",
-        code=CODE,
+        code=code("vc_figure"),
     output:
         report(f"{RES}/figures/{{fig}}.png", caption="../report/vc.rst", category="VC vibration"),
     wildcard_constraints:
