@@ -28,6 +28,7 @@ def _cmd_modal(args) -> int:
 def _cmd_campbell(args) -> int:
     from .linear import plot_campbell
 
+    check_output(args.output, [args.engine])
     crit = plot_campbell(args.engine, args.output, rpm_max=args.max_rpm, n=args.points, speed_ratio=args.ratio)
     print(f"wrote {args.output}")
     print(f"{'spool':>8} {'mode':>4} {'rotor1 rpm':>11} {'spool rpm':>10} {'Hz':>8}  whirl")
@@ -59,6 +60,7 @@ def _cmd_calibrate(args) -> int:
 def _cmd_table3(args) -> int:
     from .linear import plot_mode_shapes, write_table3
 
+    check_output(args.output, [args.engine], ".csv")
     rows = write_table3(args.engine, args.output)
     for r in rows:
         print(r)
@@ -67,11 +69,41 @@ def _cmd_table3(args) -> int:
     return 0
 
 
+class OutputError(ValueError):
+    """An output path that cannot or must not be written."""
+
+
+def check_output(path, inputs=(), suffix=None) -> Path:
+    """Refuse, before any work, an output that is a folder, would overwrite an input, has
+    the wrong suffix or lies where nothing can be written."""
+    import os
+
+    out = Path(path)
+    if out.is_dir():
+        raise OutputError(f"-o {path}: is a folder; allowed: a file path")
+    if suffix and out.suffix != suffix:
+        raise OutputError(f"-o {path}: allowed: a file name ending in {suffix}")
+    for given in inputs:
+        if Path(given).exists() and out.exists() and out.resolve() == Path(given).resolve():
+            raise OutputError(f"-o {path}: is the input file {given}; allowed: a new path")
+    parent = out.parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
+        raise OutputError(f"-o {path}: cannot write into {parent}; allowed: a path in a writable folder")
+    return out
+
+
 def _cmd_run(args) -> int:
     from .io import operating_point_dataset, write_netcdf
     from .solver import build_system, load_case, run_operating_point
 
+    check_output(args.output, [args.case], ".nc")
     case = load_case(args.case)
+    from . import kernels_compiled
+
+    if not kernels_compiled():
+        print("compiling the integrator and force kernels for this version (once; about a minute)...", flush=True)
     system = build_system(case, args.speed)
     record, _ = run_operating_point(system)
     write_netcdf(operating_point_dataset(system, record), args.output)
@@ -154,7 +186,10 @@ def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except (EngineError, CaseError, SimulationError, ForceInputError) as exc:
+    except (EngineError, CaseError, SimulationError, ForceInputError, OutputError) as exc:
+        print(f"rotorstudy: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # a file that cannot be read or written, named by the system's message
         print(f"rotorstudy: error: {exc}", file=sys.stderr)
         return 2
 
