@@ -17,12 +17,12 @@ from . import __version__
 from .analysis.regimes import REGIMES, classify, incommensurate_peaks, poincare_period, zero_one_test
 from .analysis.signals import amplitude_spectrum, peak_to_peak, poincare_section
 from .engine.kinematics import RPM, spool_speeds
-from .engine.model import load_engine, validate_against_schema
+from .engine.model import load_engine
 from .io import write_csv
 from .solver import (SimulationError, build_system, case_from_dict, restart_state, run_operating_point,
                      section_clocks, start_state)
 from .solver.simulate import forcing_period_revolutions, record_lengths
-from .yamlio import load_yaml
+from .yamlio import key_path, load_yaml, non_finite_numbers, raise_problems, schema_problems
 
 
 class ConfigError(ValueError):
@@ -39,22 +39,125 @@ def deep_merge(base: dict, over: dict) -> dict:
     return out
 
 
-def validate_config(config: dict, schema_path, filename: str = "config/config.yaml") -> None:
-    """Check the workflow config against its JSON schema and its cross references."""
+#: the most speeds one sweep may have (a typo guard: rpm_step 0.01 would build millions of jobs' speeds)
+MAX_SWEEP_SPEEDS = 20000
+
+
+def validate_config(config: dict, schema_path, filename: str = "config/config.yaml", root=None) -> None:
+    """Check the workflow config before any job runs; every problem at once, one line each.
+
+    The JSON schema; duplicate keys in the file (Snakemake's reader keeps the last); the case
+    keys of ``defaults`` and of every study, map variant, ``vc`` and ``sfd`` block against the
+    case schema; support groups; every study's speed grid; and, against the engine (``root``:
+    the directory the config's ``engine`` path is relative to), every SFD, spring, node and
+    spool that a case or figure names.
+    """
+    from .solver.case import CASE_SCHEMA, CaseError, reference_problems
+
+    path = Path(filename)
+    if path.is_file():
+        try:
+            load_yaml(path.read_bytes())
+        except Exception as exc:  # noqa: BLE001 - a YAML error of any kind, reported with the file
+            raise ConfigError(f"{filename}: not valid YAML: {exc}") from exc
     schema = load_yaml(Path(schema_path).read_bytes())
-    validate_against_schema(config, schema, filename, ConfigError)
+    problems = schema_problems(config, schema, finite=False)
+    if problems:  # the checks below read the structure the schema guarantees
+        raise_problems(filename, problems, ConfigError)
+    problems = [f"{key_path(p)}: value {v!r} is not a finite number; allowed: finite numbers"
+                for p, v in non_finite_numbers(config)]
+    partial_case = {k: v for k, v in CASE_SCHEMA.items() if k != "required"}
     groups = config["support_groups"]
     blocks = [(f"studies.{k}", v) for k, v in config["studies"].items()] + [("vc", config["vc"]), ("sfd", config["sfd"])]
     for m, spec in (config.get("maps") or {}).items():
         blocks += [(f"maps.{m}.variants.{v}", b) for v, b in spec["variants"].items()]
+    problems += schema_problems(config["defaults"], partial_case, ("defaults",))
     for where, block in blocks:
+        problems += schema_problems(block.get("case", {}), partial_case, (*where.split("."), "case"))
         g = block.get("group")
         if g is not None and g not in groups:
-            raise ConfigError(f"{filename}: {where}.group: unknown support group {g!r}; allowed: {', '.join(groups)}")
-    figures = [f for s in config["studies"].values() for f in s["figures"]]
-    dup = {f for f in figures if figures.count(f) > 1}
-    if dup:
-        raise ConfigError(f"{filename}: studies.*.figures: figure {sorted(dup)[0]} is drawn by two studies")
+            problems.append(f"{where}.group: unknown support group {g!r}; allowed: {', '.join(groups)}")
+    for study in all_studies(config):
+        sw = sweep_settings(config, study)
+        if not all(np.isfinite(float(sw[k])) for k in ("rpm_start", "rpm_stop", "rpm_step")):
+            continue  # reported above
+        own = all_studies(config)[study].get("sweep", {})
+        if not own:
+            where = "sweep"
+        elif study in config["studies"]:
+            where = f"studies.{study}.sweep"
+        else:
+            where = f"maps.{study.split('__')[0]}.sweep"
+        span = (sw["rpm_stop"] - sw["rpm_start"]) / sw["rpm_step"]
+        if span < 0:
+            problems.append(f"{where}.rpm_stop: {sw['rpm_stop']!r} is below rpm_start ({sw['rpm_start']!r}); "
+                            "allowed: rpm_stop >= rpm_start")
+        elif span > MAX_SWEEP_SPEEDS:
+            problems.append(f"{where}.rpm_step: {sw['rpm_step']!r} rpm makes {span:.3g} speeds; allowed: at most "
+                            f"{MAX_SWEEP_SPEEDS} per sweep")
+        elif abs(span - round(span)) > 1e-6:
+            problems.append(f"{where}.rpm_stop: {sw['rpm_stop']!r} is not on the grid rpm_start + k rpm_step "
+                            f"({sw['rpm_start']!r} + k {sw['rpm_step']!r}); allowed: e.g. "
+                            f"{sw['rpm_start'] + np.floor(span) * sw['rpm_step']:g}")
+    figures = [f for st in config["studies"].values() for f in st["figures"]]
+    for f in sorted({f for f in figures if figures.count(f) > 1}):
+        problems.append(f"studies.*.figures.{f}: drawn by two studies; allowed: one study per figure")
+    if not problems and root is not None:
+        problems += _engine_reference_problems(config, Path(root), CaseError, reference_problems)
+    raise_problems(filename, list(dict.fromkeys(problems)), ConfigError)
+
+
+def _engine_reference_problems(config, root, CaseError, reference_problems) -> list:
+    """What the config's cases and figures name that the engine does not have."""
+    from .engine.model import EngineError
+    from .solver.case import case_from_dict
+
+    problems, engines = [], {}
+    def where_of(study):
+        if study in config["studies"]:
+            return f"studies.{study}"
+        m, v, i = study.split("__")
+        return f"maps.{m}.variants.{v} (parameter value {i})"
+
+    blocks = [(where_of(k), v) for k, v in all_studies(config).items()]
+    blocks += [("vc", config["vc"]), ("sfd", config["sfd"])]
+    for where, block in blocks:
+        try:
+            case = case_from_dict(case_dict(config, block, root), where)
+            key = json.dumps(case.engine_overrides(), sort_keys=True)
+            if key not in engines:
+                engines[key] = load_engine(case.engine_path, overrides=case.engine_overrides())
+            engine = engines[key]
+        except (CaseError, EngineError) as exc:
+            problems.append(f"{where}: {exc}")
+            continue
+        problems += [f"{where} (defaults + group + case): {line}" for line in reference_problems(case, engine)]
+        nodes = (engine.node_z, "a node of the engine")
+        spools = (engine.spools, f"one of {', '.join(engine.spools)}")
+        for fig, f in (block.get("figures", {}) if where.startswith("studies.") else {}).items():
+            for key, value, (known, allowed) in (("node", f["node"], nodes), ("spool", f["spool"], spools)):
+                if value not in known:
+                    problems.append(f"{where}.figures.{fig}.{key}: {value!r} is not in the engine; allowed: {allowed}")
+    engine = next(iter(engines.values()), None)
+    if engine is None:
+        return problems
+    for m, spec in (config.get("maps") or {}).items():
+        if spec["node"] not in engine.node_z:
+            problems.append(f"maps.{m}.node: {spec['node']!r} is not in the engine; allowed: a node of the engine")
+        if spec["spool"] not in engine.spools:
+            problems.append(f"maps.{m}.spool: {spec['spool']!r} is not a spool; allowed: {', '.join(engine.spools)}")
+    for fig, f in config["vc"]["figures"].items():
+        for i, n in enumerate(f["nodes"]):
+            if n not in engine.node_z:
+                problems.append(f"vc.figures.{fig}.nodes[{i}]: {n!r} is not in the engine; allowed: a node of the engine")
+        if f["rotor"] not in engine.spools:
+            problems.append(f"vc.figures.{fig}.rotor: {f['rotor']!r} is not a spool; allowed: {', '.join(engine.spools)}")
+    for t, spec in config["sfd"]["targets"].items():
+        if spec["node"] not in engine.node_z:
+            problems.append(f"sfd.targets.{t}.node: {spec['node']!r} is not in the engine; allowed: a node of the engine")
+        if spec["spool"] not in engine.spools:
+            problems.append(f"sfd.targets.{t}.spool: {spec['spool']!r} is not a spool; allowed: {', '.join(engine.spools)}")
+    return problems
 
 
 def case_dict(config: dict, block: dict, root: Path) -> dict:
@@ -222,6 +325,26 @@ SETTLING_VARS = {
     "decay_time": ("s", "decay time of the least-damped mode of the linearised engine at this speed"),
     "lag_revolutions": ("1", "revolutions between the two windows the steady-state test compared"),
 }
+
+
+class ProgressLines:
+    """A ``progress`` callback for :func:`sweep_chunk` that prints one line per speed: the
+    speed, its regime, how its steady state was reached, and the time elapsed and left."""
+
+    def __init__(self, n_speeds: int, out=None):
+        import sys
+
+        self.n = n_speeds
+        self.out = out or sys.stdout
+        self.t0 = time.perf_counter()
+
+    def __call__(self, i, rpm, regime, settling, seconds):
+        elapsed = time.perf_counter() - self.t0
+        left = elapsed / (i + 1) * (self.n - i - 1)
+        how = "settled" if settling.settled else "NOT settled (cap)"
+        print(f"[{i + 1}/{self.n}] {rpm:8.1f} rpm: {regime}, {how} after {settling.transient_revolutions:.0f} "
+              f"revolutions, {seconds:.1f} s; elapsed {elapsed:.0f} s, about {left:.0f} s left",
+              file=self.out, flush=True)
 
 
 def sweep_chunk(case_doc: dict, rpms, first_max_transient: float, name: str,

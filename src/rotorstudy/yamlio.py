@@ -1,13 +1,20 @@
-"""YAML reading shared by engine, case and study files.
+"""YAML reading and validation shared by engine, case and study files.
 
 PyYAML follows YAML 1.1, where ``1.5e10`` (no sign in the exponent) is a
 string. Engineers write numbers that way, so the loader here resolves every
-decimal or exponent number as a float, as YAML 1.2 does.
+decimal or exponent number as a float, as YAML 1.2 does. A key given twice in
+one mapping is refused (PyYAML would keep the last silently).
+
+:func:`validate_against_schema` checks a parsed document against a JSON
+schema and reports every problem at once, one line each naming the file, the
+key, the value and what is allowed; numbers must be finite everywhere.
 """
 from __future__ import annotations
 
+import math
 import re
 
+import jsonschema
 import yaml
 
 
@@ -17,7 +24,24 @@ _SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
 class NumberLoader(_SAFE_LOADER):
-    """A safe loader that reads ``1e10``, ``1.5e10`` and ``-2E-5`` as floats."""
+    """A safe loader that reads ``1e10``, ``1.5e10`` and ``-2E-5`` as floats and refuses
+    a key repeated in one mapping."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            try:
+                hash(key)
+            except TypeError:
+                continue  # PyYAML reports an unhashable key itself
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    "while constructing a mapping", node.start_mark,
+                    f"found duplicate key {key!r} (first on line {seen[key] + 1}); "
+                    "each key may appear once", key_node.start_mark)
+            seen[key] = key_node.start_mark.line
+        return super().construct_mapping(node, deep=deep)
 
 
 NumberLoader.add_implicit_resolver(
@@ -62,3 +86,63 @@ def numbers_as_floats(obj):
         except ValueError:
             return obj
     return obj
+
+
+def key_path(path) -> str:
+    """``['components', 0, 'E']`` -> ``components[0].E``."""
+    out = ""
+    for p in path:
+        out += f"[{p}]" if isinstance(p, int) else (f".{p}" if out else str(p))
+    return out or "<top level>"
+
+
+def non_finite_numbers(obj, path=()):
+    """``(path, value)`` of every NaN or infinite number in a parsed document."""
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            yield from non_finite_numbers(v, (*path, k))
+    elif isinstance(obj, list):
+        for i, v in enumerate(obj):
+            yield from non_finite_numbers(v, (*path, i))
+    elif isinstance(obj, float) and not math.isfinite(obj):
+        yield path, obj
+
+
+_BOUND_WORDS = {"exclusiveMinimum": "> ", "minimum": ">= ", "maximum": "<= ", "exclusiveMaximum": "< "}
+
+
+def _describe(err) -> str:
+    rule = err.validator
+    if rule == "additionalProperties":
+        allowed = sorted(err.schema.get("properties", {}).keys())
+        return f"{err.message}; allowed keys: {', '.join(allowed)}"
+    if rule in _BOUND_WORDS:
+        return f"value {err.instance!r} is out of range; allowed: {_BOUND_WORDS[rule]}{err.validator_value}"
+    return err.message
+
+
+def schema_problems(doc, schema: dict, prefix=(), finite=True) -> list:
+    """One line ``key: what is wrong`` per problem of ``doc`` against ``schema``, non-finite
+    numbers first unless ``finite`` is false (keys below ``prefix``)."""
+    bad = list(non_finite_numbers(doc)) if finite else []
+    lines = [f"{key_path((*prefix, *p))}: value {v!r} is not a finite number; allowed: finite numbers"
+             for p, v in bad]
+    skip = {tuple(p) for p, _ in bad}
+    validator = jsonschema.Draft202012Validator(schema)
+    for err in sorted(validator.iter_errors(doc), key=lambda e: [str(x) for x in e.absolute_path]):
+        if tuple(err.absolute_path) in skip:
+            continue
+        lines.append(f"{key_path((*prefix, *err.absolute_path))}: {_describe(err)}")
+    return lines
+
+
+def raise_problems(filename: str, lines: list, error_cls=ValueError) -> None:
+    """Raise ``error_cls`` with every problem, one line each, each naming ``filename``."""
+    if lines:
+        raise error_cls("\n".join(f"{filename}: {line}" for line in lines))
+
+
+def validate_against_schema(doc, schema: dict, filename: str, error_cls=ValueError, prefix=()) -> None:
+    """Raise ``error_cls`` naming file, key and rule for every schema violation and every
+    non-finite number of ``doc`` (all of them, one line each)."""
+    raise_problems(filename, schema_problems(doc, schema, prefix), error_cls)

@@ -15,11 +15,10 @@ from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
-import jsonschema
 import numpy as np
 import yaml
 
-from ..yamlio import load_yaml
+from ..yamlio import load_yaml, validate_against_schema
 
 from .elements import BeamElement, Disk, PointMass, Spring
 
@@ -31,33 +30,6 @@ class EngineError(ValueError):
 def _schema() -> dict:
     text = resources.files("rotorstudy.engine").joinpath("engine.schema.yaml").read_text()
     return load_yaml(text)
-
-
-def _key_path(path) -> str:
-    out = ""
-    for p in path:
-        out += f"[{p}]" if isinstance(p, int) else (f".{p}" if out else str(p))
-    return out or "<top level>"
-
-
-def validate_against_schema(doc: dict, schema: dict, filename: str, error_cls=ValueError) -> None:
-    """Raise ``error_cls`` naming file, key and rule for the first schema violation."""
-    validator = jsonschema.Draft202012Validator(schema)
-    errors = sorted(validator.iter_errors(doc), key=lambda e: list(e.absolute_path))
-    if not errors:
-        return
-    err = errors[0]
-    key = _key_path(err.absolute_path)
-    rule = err.validator
-    detail = err.message
-    if rule == "additionalProperties":
-        allowed = sorted(err.schema.get("properties", {}).keys())
-        detail = f"{err.message}; allowed keys: {', '.join(allowed)}"
-    elif rule in ("exclusiveMinimum", "minimum", "maximum", "exclusiveMaximum"):
-        bound = err.validator_value
-        words = {"exclusiveMinimum": "> ", "minimum": ">= ", "maximum": "<= ", "exclusiveMaximum": "< "}
-        detail = f"value {err.instance!r} is out of range; allowed: {words[rule]}{bound}"
-    raise error_cls(f"{filename}: {key}: {detail}")
 
 
 @dataclass
@@ -264,6 +236,10 @@ def apply_calibration(doc: dict, filename: str) -> dict:
     springs = {s["name"]: s for s in doc.get("springs", []) or []}
     for fname, factor in cal["factors"].items():
         value = factor["value"]
+        lo, hi = factor.get("bounds", (0.0, float("inf")))
+        if not lo <= value <= hi:
+            raise EngineError(f"{filename}: calibration.factors.{fname}.value: {value!r} is outside the factor's "
+                              f"own bounds; allowed: {lo} <= value <= {hi}")
         for cname in factor.get("components", []):
             if cname not in comps:
                 raise EngineError(
@@ -304,6 +280,14 @@ def build_engine(doc: dict, filename: str = "<engine>", sha256: str = "", check_
     doc = apply_calibration(doc, filename)
 
     spools = {name: float(s["speed_ratio"]) for name, s in doc["spools"].items()}
+    references = [name for name, r in spools.items() if np.isclose(r, 1.0)]
+    if len(references) != 1:
+        raise EngineError(f"{filename}: spools: {len(references)} spools with speed_ratio 1; allowed: exactly one "
+                          "(the reference spool, whose speed the runs give)")
+    for name, r in spools.items():
+        if not r > 0:
+            raise EngineError(f"{filename}: spools.{name}.speed_ratio: {r!r}; allowed: > 0 (spin speed over the "
+                              "reference spool's; counter-rotating spools are not supported)")
 
     node_owner: dict[int, str] = {}
 
@@ -457,6 +441,9 @@ def build_engine(doc: dict, filename: str = "<engine>", sha256: str = "", check_
         unique_name(b["name"], f"{key}.name")
         need_beam_node(b["rotor"], f"{key}.rotor")
         need_node(b["ring"], f"{key}.ring")
+        if b["ring"] == b["rotor"]:
+            raise EngineError(f"{filename}: {key}.ring: node {b['ring']} is also the bearing's rotor node; "
+                              "allowed: the outer ring's own node")
         spool = node_component[b["rotor"]].spool
         if spool is None:
             raise EngineError(f"{filename}: {key}.rotor: node {b['rotor']} is not on a spinning component")
@@ -478,6 +465,9 @@ def build_engine(doc: dict, filename: str = "<engine>", sha256: str = "", check_
         unique_name(f["name"], f"{key}.name")
         need_node(f["ring"], f"{key}.ring")
         need_node(f["housing"], f"{key}.housing")
+        if f["ring"] == f["housing"]:
+            raise EngineError(f"{filename}: {key}.housing: node {f['housing']} is also the SFD's ring node; "
+                              "allowed: a node of the housing, not the ring")
         sfds.append(
             SFDLink(name=f["name"], ring=f["ring"], housing=f["housing"], mu=float(f["mu"]),
                     radius=float(f["radius"]), length=float(f["length"]), clearance=float(f["clearance"]))
@@ -490,6 +480,9 @@ def build_engine(doc: dict, filename: str = "<engine>", sha256: str = "", check_
         unique_name(r["name"], f"{key}.name")
         need_beam_node(r["disk"], f"{key}.disk")
         need_beam_node(r["casing"], f"{key}.casing")
+        if node_component[r["casing"]] is node_component[r["disk"]]:
+            raise EngineError(f"{filename}: {key}.casing: node {r['casing']} is on the disk's own component "
+                              f"{node_component[r['disk']].name}; allowed: a node of a casing component")
         spool = node_component[r["disk"]].spool
         if spool is None:
             raise EngineError(f"{filename}: {key}.disk: node {r['disk']} is not on a spinning component")
@@ -501,7 +494,6 @@ def build_engine(doc: dict, filename: str = "<engine>", sha256: str = "", check_
                 half_width=np.deg2rad(float(r["half_width_deg"])),
             )
         )
-        edges.append((r["disk"], r["casing"]))
 
     _check_connected(components, point_masses, pm_names, edges, filename)
     problems = [m for m in physical_margins(components, bearings, _component_index(doc)) if m.margin < 0]
@@ -606,24 +598,30 @@ def physical_margins(components, bearings, index: dict) -> list:
 
 
 def _check_connected(components, point_masses, pm_names, edges, filename):
-    """Every component and point mass must be tied to something else."""
+    """Every component and point mass must be held to ground through springs, bearings and
+    SFDs (``edges``; rubs are left out: an intermittent contact holds nothing at rest)."""
     owner = {}
     for c in components:
         for n in c.nodes:
             owner[n] = f"component {c.name}"
     for p in point_masses:
         owner[p.node] = f"point mass {pm_names[p.node]}"
-    touched: dict[str, set] = {o: set() for o in set(owner.values())}
+    neighbours: dict[str, set] = {o: set() for o in [*dict.fromkeys(owner.values()), "ground"]}
     for a, b in edges:
         oa = owner[a]
         ob = "ground" if b == "ground" else owner[b]
-        if oa != ob:
-            touched[oa].add(ob)
-            if ob != "ground":
-                touched[ob].add(oa)
-    lonely = [o for o, t in touched.items() if not t]
-    if len(touched) > 1 and lonely:
+        neighbours[oa].add(ob)
+        neighbours[ob].add(oa)
+    held, todo = {"ground"}, ["ground"]
+    while todo:
+        for o in neighbours[todo.pop()] - held:
+            held.add(o)
+            todo.append(o)
+    loose = [o for o in neighbours if o not in held]
+    if loose:
+        lonely = [o for o in loose if not neighbours[o] - {o}]
+        what = "connected to nothing" if lonely else "not held to ground"
+        first = (lonely or loose)[0]
         raise EngineError(
-            f"{filename}: {lonely[0]}: connected to nothing; allowed: a component tied to another "
-            "component or to ground by a spring, bearing, SFD or rub link"
-        )
+            f"{filename}: {first}: {what} (a rub, an intermittent contact, holds nothing); allowed: a "
+            "component tied to ground, directly or through other components, by springs, bearings or SFDs")

@@ -26,8 +26,8 @@ from pathlib import Path
 
 import yaml
 
-from ..engine.model import EngineError, validate_against_schema
-from ..yamlio import load_yaml
+from ..engine.model import EngineError
+from ..yamlio import load_yaml, validate_against_schema
 
 INTEGRATION_DEFAULTS = {
     "steps_per_revolution": 256,
@@ -61,7 +61,7 @@ CASE_SCHEMA = {
         "engine": {"type": "string"},
         "name": {"type": "string"},
         "description": {"type": "string"},
-        "speed_ratio": _POSITIVE,
+        "speed_ratio": {"type": "number", "exclusiveMinimum": 0, "maximum": 100},
         "supports": {
             "type": "object",
             "additionalProperties": False,
@@ -95,7 +95,7 @@ CASE_SCHEMA = {
                 "depth": {"type": "number", "minimum": 0},
                 "angle_deg": {"type": "number"},
                 "half_width_deg": {"type": "number", "exclusiveMinimum": 0, "maximum": 180},
-                "n_blades": {"type": "integer", "minimum": 1},
+                "n_blades": {"type": "integer", "minimum": 1, "maximum": 1000},
             },
         },
         "unbalance": {
@@ -115,18 +115,18 @@ CASE_SCHEMA = {
             "type": "object",
             "additionalProperties": False,
             "properties": {
-                "steps_per_revolution": {"type": "integer", "minimum": 8, "maximum": 100000},
+                "steps_per_revolution": {"type": "integer", "minimum": 8, "maximum": 65536},
                 "rho_inf": {"type": "number", "minimum": 0, "maximum": 1},
                 "max_time_step": _POSITIVE,
                 "settle_tolerance": {"type": "number", "exclusiveMinimum": 0, "maximum": 1},
-                "settle_window_revolutions": {"type": "number", "exclusiveMinimum": 0, "maximum": 10000},
-                "min_transient_revolutions": {"type": "number", "minimum": 0, "maximum": 1.0e6},
-                "max_transient_revolutions": {"type": "number", "minimum": 0, "maximum": 1.0e6},
-                "record_revolutions": {"type": "number", "exclusiveMinimum": 0, "maximum": 1.0e5},
+                "settle_window_revolutions": {"type": "number", "exclusiveMinimum": 0, "maximum": 1000},
+                "min_transient_revolutions": {"type": "number", "minimum": 0, "maximum": 20000},
+                "max_transient_revolutions": {"type": "number", "minimum": 0, "maximum": 20000},
+                "record_revolutions": {"type": "number", "exclusiveMinimum": 0, "maximum": 2000},
                 "record_forcing_periods": {"type": "integer", "minimum": 2, "maximum": 64},
-                "max_forcing_period_revolutions": {"type": "number", "exclusiveMinimum": 0, "maximum": 1.0e4},
-                "newton_tol": _POSITIVE,
-                "newton_max": {"type": "integer", "minimum": 1},
+                "max_forcing_period_revolutions": {"type": "number", "exclusiveMinimum": 0, "maximum": 1000},
+                "newton_tol": {"type": "number", "exclusiveMinimum": 0, "maximum": 1.0e-3},
+                "newton_max": {"type": "integer", "minimum": 1, "maximum": 1000},
                 "sfd_eps_limit": {"type": "number", "exclusiveMinimum": 0, "exclusiveMaximum": 1},
                 "bound_factor": _POSITIVE,
             },
@@ -176,6 +176,37 @@ class Case:
         return out
 
 
+def reference_problems(case: Case, engine) -> list:
+    """One line ``key: what is wrong`` for every name or node of ``case`` that ``engine``
+    does not have (SFDs, springs, unbalance and recorded nodes), empty if none."""
+    out = []
+    known = [f.name for f in engine.sfds]
+    if case.sfds is not None:
+        if case.variant == "linear" and case.sfds:
+            out.append("supports.sfds: the linear support variant has no SFDs; remove the key")
+        for i, name in enumerate(case.sfds):
+            if name not in known:
+                out.append(f"supports.sfds[{i}]: unknown SFD {name!r}; allowed: {', '.join(known) or 'none'}")
+            elif case.sfds.index(name) != i:
+                out.append(f"supports.sfds[{i}]: SFD {name!r} is listed twice; each may be active once")
+    springs = [sp.name for sp in engine.springs]
+    for name in case.springs:
+        if name not in springs:
+            out.append(f"supports.springs.{name}: unknown spring; allowed: {', '.join(springs)}")
+    nodes = sorted(engine.node_z)
+    spinning = ", ".join(c.name for c in engine.components if c.spool)
+    for i, u in enumerate(case.unbalance):
+        if u["node"] not in engine.node_z:
+            out.append(f"unbalance[{i}].node: no node {u['node']}; allowed: nodes {nodes[0]}-{nodes[-1]}")
+        elif engine.spool_of_node(u["node"]) is None:
+            out.append(f"unbalance[{i}].node: node {u['node']} is not on a spinning component; "
+                       f"allowed: nodes of {spinning}")
+    for i, node in enumerate(case.record_nodes):
+        if node not in engine.node_z:
+            out.append(f"record_nodes[{i}]: no node {node}; allowed: nodes {nodes[0]}-{nodes[-1]}")
+    return out
+
+
 def case_from_dict(doc: dict, filename: str = "<case>", base_dir: Path | None = None) -> Case:
     """Validate a case mapping and build a :class:`Case`."""
     if not isinstance(doc, dict):
@@ -215,7 +246,10 @@ def load_case(path) -> Case:
         doc = load_yaml(path.read_bytes())
     except OSError as exc:
         raise CaseError(f"{path}: cannot read case file: {exc}") from exc
+    except yaml.YAMLError as exc:
+        raise CaseError(f"{path}: not valid YAML: {exc}") from exc
     return case_from_dict(doc, str(path), path.parent)
 
 
-__all__ = ["Case", "CaseError", "EngineError", "case_from_dict", "load_case", "INTEGRATION_DEFAULTS"]
+__all__ = ["Case", "CaseError", "EngineError", "case_from_dict", "load_case", "reference_problems",
+           "INTEGRATION_DEFAULTS"]

@@ -38,6 +38,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .generalized_alpha import BOUND_EXCEEDED, NEWTON_FAILED, NONFINITE, OK, SFD_CONTACT, generalized_alpha_run
+from .case import CaseError
 from .system import SimulationError, System, static_equilibrium
 
 
@@ -191,6 +192,10 @@ def record_lengths(system: System) -> tuple:
     return float(window), float(record)
 
 
+#: the longest record, reference revolutions (the schema's bound on record_revolutions)
+MAX_RECORD_REVOLUTIONS = 2000
+
+
 def settling_plan(system: System, max_transient_revolutions=None, decay_time=None) -> _Plan:
     """Window, lag, record and limits of :func:`run_operating_point` for this system (see the module docstring).
 
@@ -204,6 +209,11 @@ def settling_plan(system: System, max_transient_revolutions=None, decay_time=Non
     n_rev = system.steps_per_revolution
     t_f = forcing_period_revolutions(system)
     window, record = record_lengths(system)
+    if record > MAX_RECORD_REVOLUTIONS:
+        raise CaseError(
+            f"{system.case.source_path}: integration.record_forcing_periods: {integ['record_forcing_periods']} "
+            f"forcing periods of {t_f:g} revolutions make a record of {record:g} revolutions; allowed: at most "
+            f"{MAX_RECORD_REVOLUTIONS} (fewer periods, or a lower max_forcing_period_revolutions)")
     n_period = int(integ["record_forcing_periods"]) - 1
     lag_unit = float(math.lcm(*range(1, n_period + 1)) * t_f) if np.isfinite(t_f) else 1.0
     tau = linearised_decay_time(system) if decay_time is None else decay_time

@@ -16,7 +16,8 @@ from ..engine.assembly import Assembly, assemble
 from ..engine.kinematics import RPM, common_period, spool_speeds
 from ..engine.model import Engine, load_engine
 from ..forces.links import BEARING, N_PARAMS, RUB, SFD, direction_table, link_forces_at, link_row, share_phases
-from .case import Case, CaseError
+from ..yamlio import raise_problems
+from .case import Case, CaseError, reference_problems
 from .generalized_alpha import block_inverse, block_order, column_ranges, effective_matrix, history_operator
 
 
@@ -179,18 +180,10 @@ def _link_table(engine: Engine, assembly: Assembly, case: Case) -> LinkTable:
             add(b.name, BEARING,
                 [b.n_rolling, b.c_b, b.clearance, b.exponent, b.cage_ratio, spool_index[b.spool]],
                 b.rotor, b.ring, bf * max(b.clearance, 1e-6))
-        known = [f.name for f in engine.sfds]
-        active = known if case.sfds is None else case.sfds
-        for name in active:
-            if name not in known:
-                raise CaseError(
-                    f"{case.source_path}: supports.sfds: unknown SFD {name!r}; allowed: {', '.join(known)}"
-                )
+        active = [f.name for f in engine.sfds] if case.sfds is None else case.sfds  # checked in build_system
         for f in engine.sfds:
             if f.name in active:
                 add(f.name, SFD, [f.mu, f.radius, f.length, f.clearance], f.ring, f.housing, f.clearance)
-    elif case.sfds:
-        raise CaseError(f"{case.source_path}: supports.sfds: the linear support variant has no SFDs; remove the key")
     if case.rub_enabled:
         for r in engine.rubs:
             add(r.name, RUB,
@@ -226,10 +219,12 @@ def build_system(case: Case, rpm: float, engine: Engine | None = None, like: Sys
         built again. A system of another case with the same links lends only
         its rub reference positions (static, so independent of speed).
     """
-    if not rpm > 0:
-        raise CaseError(f"{case.source_path}: speed: {rpm!r} rpm; allowed: > 0")
+    if not 0 < rpm <= MAX_RPM:
+        raise CaseError(f"{case.source_path}: speed: {rpm!r} rpm; allowed: 0 < speed <= {MAX_RPM:g} rpm")
     if engine is None:
         engine = load_engine(case.engine_path, overrides=case.engine_overrides())
+    if like is None or like.case is not case:
+        raise_problems(case.source_path, reference_problems(case, engine), CaseError)
     if like is not None and like.case is case and like.engine is engine:
         # the same case at another speed: the matrices, the links and their rub
         # reference positions do not depend on speed
@@ -244,11 +239,6 @@ def build_system(case: Case, rpm: float, engine: Engine | None = None, like: Sys
     for i, u in enumerate(case.unbalance):
         node = u["node"]
         spool = engine.spool_of_node(node)
-        if spool is None:
-            raise CaseError(
-                f"{case.source_path}: unbalance[{i}].node: node {node} is not on a spinning component; "
-                f"allowed: nodes of {', '.join(c.name for c in engine.components if c.spool)}"
-            )
         om = speeds[spool]
         exc_dofs.append(assembly.translation_pair(node))
         exc_amp.append(u["value"] * om * om)
@@ -286,6 +276,14 @@ def _speed_independent_parts(case: Case, engine: Engine):
     return assembly, links, B
 
 
+#: the most steps per reference revolution a case may ask for (the schema's bound on
+#: integration.steps_per_revolution, and what max_time_step may raise it to)
+MAX_STEPS_PER_REVOLUTION = 65536
+#: the highest reference speed a system is built for, rpm (a typo guard: 2.5 times the fastest
+#: small gas turbines)
+MAX_RPM = 500000.0
+
+
 def steps_per_revolution(case: Case, rpm: float) -> int:
     """The case's steps per reference revolution, raised so that ``dt <= max_time_step``.
 
@@ -296,7 +294,13 @@ def steps_per_revolution(case: Case, rpm: float) -> int:
     """
     n = int(case.integration["steps_per_revolution"])
     period = 60.0 / rpm
-    return max(n, int(np.ceil(period / float(case.integration["max_time_step"]))))
+    raised = period / float(case.integration["max_time_step"])
+    if raised > MAX_STEPS_PER_REVOLUTION:
+        raise CaseError(
+            f"{case.source_path}: integration.max_time_step: {case.integration['max_time_step']!r} s asks for "
+            f"{raised:.3g} steps per revolution at {rpm:g} rpm; allowed: at most {MAX_STEPS_PER_REVOLUTION} "
+            f"(max_time_step >= {period / MAX_STEPS_PER_REVOLUTION:.3g} s at this speed)")
+    return max(n, int(np.ceil(raised)))
 
 
 def set_time_step(system: System, steps_per_revolution: int) -> None:
