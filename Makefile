@@ -16,7 +16,9 @@ $(VENV)/.installed: pyproject.toml
 	$(VENV)/bin/pip install --quiet -e '.[test]'
 	touch $@
 
+# a study killed hard leaves Snakemake's lock; the same command resumes it (workflow/unlock_if_stale.py)
 study: setup
+	$(PY) workflow/unlock_if_stale.py .
 	$(SNAKEMAKE) -j$(JOBS)
 
 test: setup

@@ -101,3 +101,70 @@ def test_run_up_and_run_down_branches(tmp_path):
     assert list(ds["rpm"].values) == [20000.0, 23000.0, 26000.0]
     table = (tmp_path / "results" / "tables" / "regimes_fig10a.csv").read_text()
     assert "\nup," in table and "\ndown," in table
+
+
+def _wait_for(path_glob, root, timeout):
+    import time
+
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < timeout:
+        if list(root.glob(path_glob)):
+            return True
+        time.sleep(0.2)
+    return False
+
+
+def test_killed_study_resumes_with_the_same_command(tiny_run, tmp_path):
+    """kill -9 in the middle of the sweeps, then what `make study` runs (stale-lock check,
+    snakemake): the study completes, and its results are those of the uninterrupted run."""
+    import filecmp
+    import os
+    import signal
+
+    cmd = [*SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "-j2", "--configfile", str(TINY), "--directory", str(tmp_path)]
+    proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    try:
+        assert _wait_for("results/sweeps/*/up_chunk*.nc", tmp_path, 300), "no sweep chunk finished"
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    assert list((tmp_path / ".snakemake" / "locks").glob("*.lock")), "the kill left no lock (nothing to test)"
+    assert not (tmp_path / "results" / "tables" / "regimes_vs_paper.md").exists(), "killed too late"
+    unlock = subprocess.run([sys.executable, str(ROOT / "workflow" / "unlock_if_stale.py"), str(tmp_path)],
+                            capture_output=True, text=True)
+    assert unlock.returncode == 0 and "stale" in unlock.stderr
+    resumed = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True)
+    assert resumed.returncode == 0, resumed.stderr[-3000:]
+    ref, new = tiny_run / "results", tmp_path / "results"
+    for f in sorted(ref.glob("sweeps/*.nc")):
+        a, b = xr.load_dataset(f), xr.load_dataset(new / f.relative_to(ref))
+        assert set(a.data_vars) == set(b.data_vars)
+        for v in a.data_vars:
+            assert a[v].equals(b[v]), f"{f.name}: {v}"
+    tables = [f for f in sorted(ref.glob("tables/*")) if f.is_file()]
+    assert len(tables) >= 5
+    for f in tables:
+        assert filecmp.cmp(f, new / f.relative_to(ref), shallow=False), f.name
+
+
+def test_a_running_study_keeps_its_lock(tmp_path):
+    """The stale-lock check leaves the lock of a directory where Snakemake runs."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("unlock", ROOT / "workflow" / "unlock_if_stale.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    locks = tmp_path / ".snakemake" / "locks"
+    locks.mkdir(parents=True)
+    (locks / "0.input.lock").write_text("x")
+    fake = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(30)", "snakemake"], cwd=tmp_path)
+    try:
+        assert mod.snakemake_running_in(tmp_path) is True
+        assert not mod.unlock_if_stale(tmp_path)
+        assert (locks / "0.input.lock").exists()
+    finally:
+        fake.kill()
+        fake.wait()
+    assert mod.unlock_if_stale(tmp_path)
+    assert not (locks / "0.input.lock").exists()
