@@ -278,3 +278,34 @@ def test_step_kernels_match_dense_linear_algebra(paper_system_short):
     _lu_factor(lu, piv, np.empty(22))
     _lu_solve(lu, piv, x)
     assert np.allclose(x, np.linalg.solve(J, rhs), rtol=1e-10, atol=1e-12)
+
+
+GROUP2 = {f"cage{i}": {"kx": k, "ky": k} for i, k in zip(range(1, 7), [5e7, 1.5e7, 1.5e7, 1e7, 5e7, 1.5e7])}
+RIG = Path(__file__).resolve().parents[1] / "examples" / "rub_rig" / "engine.yaml"
+
+
+@pytest.mark.parametrize("doc", [
+    dict(PAPER, supports=dict(PAPER["supports"], springs=GROUP2), bearing_clearance=1e-6, rub=dict(enabled=True)),
+    dict(PAPER, supports=dict(variant="linear"), rub=dict(enabled=True, k_c=2e8)),
+    dict(engine=str(RIG), supports=dict(sfds=["sfd_drive"]), unbalance=[dict(node=4, value=2e-5)],
+         record_nodes=[4], rub=dict(enabled=True)),
+], ids=["paper-nonlinear-rub", "paper-linear-rub", "rig-rub"])
+def test_static_equilibrium_balances_the_forces_and_centres_the_rub(doc):
+    """The gravity load is balanced (a part in 1e9), and the rub's reference position is the
+    disk-casing position of the same engine at rest without the rub: a line search that found
+    no descent used to be taken for convergence, leaving a rotor hanging inside its bearing
+    clearance and, in the paper's nonlinear-support rub cases, the blade gap 1.9 um off."""
+    from rotorstudy.forces.links import RUB
+    from rotorstudy.solver.system import static_equilibrium
+
+    s = build_system(case_from_dict(doc), 10000.0)
+    q = static_equilibrium(s)
+    zero = np.zeros(s.n)
+    g, _, _, _ = s.link_state(q, zero, np.zeros(len(s.omegas)))
+    res = s.assembly.f_gravity + s.B @ g - s.assembly.K @ q
+    assert np.abs(res).max() <= 1e-9 * np.abs(s.assembly.f_gravity).max()
+    free = build_system(case_from_dict(dict(doc, rub=dict(enabled=False))), 10000.0)
+    q0 = static_equilibrium(free)
+    rub = int(np.nonzero(s.links.kinds == RUB)[0][0])
+    col = s.B[:, 2 * rub:2 * rub + 2]
+    assert np.allclose(s.links.params[rub, 8:10], col.T @ q0, rtol=0, atol=1e-12)

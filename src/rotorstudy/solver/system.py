@@ -390,24 +390,30 @@ def static_equilibrium(system: System, tol: float = 1e-13, max_iter: int = 300) 
         g, kmat, _, _ = system.link_state(q, zero_v, angles)
         return f + B @ g - K @ q, kmat
 
+    # converged: the force balance holds to a part in 1e9 of the largest load, or a full
+    # Newton step is below tol; a line search that finds no descent is not convergence (it
+    # used to be taken for it, leaving a rotor hanging in its bearing clearance)
+    force_tol = 1e-9 * max(float(np.abs(f).max()), 1.0)
     res, kmat = residual(q)
     for it in range(max_iter):
+        if np.abs(res).max() <= force_tol:
+            return q
         Kd = np.zeros((2 * system.links.n,) * 2)
         for l in range(system.links.n):
             Kd[2 * l:2 * l + 2, 2 * l:2 * l + 2] = kmat[l] + floor[l] * 0.5 ** min(it, 60) * np.eye(2)
         J = K + B @ Kd @ B.T
         dq = np.linalg.solve(J, res)
+        if np.max(np.abs(dq)) < tol:
+            return q + dq
         norm = np.linalg.norm(res)
         lam = 1.0
         for _ in range(40):
             trial, kt = residual(q + lam * dq)
-            if np.linalg.norm(trial) < norm or lam * np.max(np.abs(dq)) < tol:
+            if np.linalg.norm(trial) < norm:
                 break
             lam *= 0.5
-        q = q + lam * dq
-        res, kmat = trial, kt
-        if lam * np.max(np.abs(dq)) < tol:
-            return q
+        q, res, kmat = q + lam * dq, trial, kt  # the shortest step if none descends: it moves off the kink
     raise SimulationError(
-        f"{system.describe()}: static equilibrium under gravity did not converge in {max_iter} iterations"
+        f"{system.describe()}: static equilibrium under gravity did not converge in {max_iter} iterations "
+        f"(force residual {np.abs(res).max():.3g} N of loads up to {np.abs(f).max():.3g} N)"
     )
