@@ -41,9 +41,10 @@ def test_period_one_case_has_poincare_spread_below_tolerance():
 
 
 def test_chaotic_case_has_positive_exponent_stable_under_doubling():
-    # Fig 16c's configuration (Group2, 10 um clearance, rub k_c = 1e9 N/m) at 18600 rpm, inside
-    # the chaotic band its sweep shows from 18300 to 19050 rpm
-    s, state, ind = steady(18600.0, 1e-5, GROUP2, rub=True)
+    # Fig 16c's configuration (Group2, 10 um clearance, rub k_c = 1e9 N/m) at 15150 rpm, inside
+    # the chaotic band its sweep shows from 15000 to 15450 rpm (started here from rest; the
+    # exponent measured 478 and 487 1/s over 30 and 60 revolutions)
+    s, state, ind = steady(15150.0, 1e-5, GROUP2, rub=True)
     assert REGIMES[ind["regime_code"]] == "chaotic"
     assert ind["zero_one_K"] > 0.9
     lam30 = largest_lyapunov(s, state.copy(), 30)
