@@ -122,20 +122,6 @@ def test_casing_held_only_by_the_rub_is_refused():
         build_engine(doc, "bad_engine.yaml")
 
 
-@pytest.mark.parametrize("text, key", [
-    ("name: a\nname: b\n", "duplicate key 'name'"),
-    ("name: [unclosed\n", "not valid YAML"),
-    ("\x00\x01binary", "not valid YAML"),
-    ("- a list\n", "<top level>"),
-])
-def test_unreadable_engine_file(tmp_path, text, key):
-    path = tmp_path / "engine.yaml"
-    path.write_bytes(text.encode())
-    with pytest.raises(EngineError) as err:
-        load_engine(path)
-    assert str(path) in str(err.value) and key in str(err.value)
-
-
 def test_every_problem_of_an_engine_file_at_once():
     doc = copy.deepcopy(ENGINE_DOC)
     doc["springs"][0]["kx"] = math.nan
@@ -223,17 +209,25 @@ def test_time_step_that_would_hang_is_refused():
         build_system(case, 10800.0)
 
 
-@pytest.mark.parametrize("text, key", [
-    ("engine: e.yaml\nengine: f.yaml\n", "duplicate key 'engine'"),
-    ("engine: [e.yaml\n", "not valid YAML"),
-    ("\x7fELF\x02\x01", "not valid YAML"),
-    ("- engine\n", "<top level>"),
-])
-def test_unreadable_case_file(tmp_path, text, key):
-    path = tmp_path / "case.yaml"
+UNREADABLE = [
+    ("engine", "name: a\nname: b\n", "duplicate key 'name'"),
+    ("engine", "name: [unclosed\n", "not valid YAML"),
+    ("engine", "\x00\x01binary", "not valid YAML"),
+    ("engine", "- a list\n", "<top level>"),
+    ("case", "engine: e.yaml\nengine: f.yaml\n", "duplicate key 'engine'"),
+    ("case", "engine: [e.yaml\n", "not valid YAML"),
+    ("case", "\x7fELF\x02\x01", "not valid YAML"),
+    ("case", "- engine\n", "<top level>"),
+]
+
+
+@pytest.mark.parametrize("kind, text, key", UNREADABLE)
+def test_unreadable_engine_or_case_file(tmp_path, kind, text, key):
+    path = tmp_path / f"{kind}.yaml"
     path.write_bytes(text.encode())
-    with pytest.raises(CaseError) as err:
-        load_case(path)
+    load, error = (load_engine, EngineError) if kind == "engine" else (load_case, CaseError)
+    with pytest.raises(error) as err:
+        load(path)
     assert str(path) in str(err.value) and key in str(err.value)
 
 
