@@ -10,10 +10,11 @@ JOBS ?= 2
 
 setup: $(VENV)/.installed
 
-$(VENV)/.installed: pyproject.toml
+# the tested versions (requirements-lock.txt) as constraints; pyproject.toml keeps the ranges
+$(VENV)/.installed: pyproject.toml requirements-lock.txt
 	python3 -m venv $(VENV)
 	$(VENV)/bin/pip install --quiet --upgrade pip
-	$(VENV)/bin/pip install --quiet -e '.[test]'
+	$(VENV)/bin/pip install --quiet -c requirements-lock.txt -e '.[test]'
 	touch $@
 
 # a study killed hard leaves Snakemake's lock; the same command resumes it (workflow/unlock_if_stale.py)

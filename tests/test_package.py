@@ -71,3 +71,17 @@ def test_workflow_scripts_name_their_leaf_modules_as_the_rules_read_them():
         used = _rotorstudy_imports(path) & LEAVES
         found = {m for m in LEAVES if re.search(rf"\brotorstudy\.{m}\b", path.read_text())}
         assert used <= found, f"{path.name} imports {used - found} in a form the rules do not see"
+
+
+def test_version_names_the_code_revision():
+    import subprocess
+    import sys
+
+    import rotorstudy
+    from rotorstudy.io import code_revision
+
+    out = subprocess.run([sys.executable, "-m", "rotorstudy.cli", "--version"], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.startswith(f"rotorstudy {rotorstudy.__version__} (") and code_revision() in out
+    rev = code_revision()
+    assert rev == "unknown" or len(rev.removesuffix("+dirty")) == 40

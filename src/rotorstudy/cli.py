@@ -105,7 +105,16 @@ def _cmd_run(args) -> int:
     if not kernels_compiled():
         print("compiling the integrator and force kernels for this version (once; about a minute)...", flush=True)
     system = build_system(case, args.speed)
-    record, _ = run_operating_point(system)
+    tol = float(case.integration["settle_tolerance"])
+
+    def bar(transient, cap, orbit, stats):
+        done = int(30 * min(transient / cap, 1.0)) if cap > 0 else 30
+        print(f"\r  transient [{'#' * done}{'.' * (30 - done)}] {transient:5.0f}/{cap:.0f} revolutions, "
+              f"residuals {orbit:.2g} / {stats:.2g} (settled below {tol:g})", end="", flush=True)
+
+    record, _ = run_operating_point(system, progress=bar if sys.stdout.isatty() else None)
+    if sys.stdout.isatty():
+        print()
     write_netcdf(operating_point_dataset(system, record), args.output)
     st = record.settling
     state = "settled" if st.settled else "NOT settled (transient cap reached; the record is marked)"
@@ -132,7 +141,11 @@ def _cmd_plot(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from . import __version__
+    from .io import code_revision
+
     p = argparse.ArgumentParser(prog="rotorstudy", description=__doc__)
+    p.add_argument("--version", action="version", version=f"rotorstudy {__version__} ({code_revision()})")
     sub = p.add_subparsers(dest="command", required=True)
 
     m = sub.add_parser("modal", help="natural frequencies of the linear model at a speed")

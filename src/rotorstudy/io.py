@@ -15,16 +15,53 @@ from .analysis.signals import amplitude_spectrum, peak_to_peak, poincare_section
 from .solver.simulate import section_clocks
 
 
+#: the project's root directory when rotorstudy runs from its source tree (src/rotorstudy)
+PROJECT_ROOT = Path(__file__).resolve().parents[2]
+
+
+def project_path(path) -> str:
+    """``path`` relative to the project root when it lies inside it (results stay valid when
+    the project moves), else as given."""
+    p = Path(path)
+    try:
+        return p.resolve().relative_to(PROJECT_ROOT).as_posix()
+    except (ValueError, OSError):
+        return str(path)
+
+
+_REVISION = None
+
+
+def code_revision() -> str:
+    """The git commit of the source tree rotorstudy runs from, ``+dirty`` if its ``src/`` has
+    uncommitted changes; ``unknown`` outside a git checkout."""
+    global _REVISION
+    if _REVISION is None:
+        import subprocess
+
+        try:
+            head = subprocess.run(["git", "-C", str(PROJECT_ROOT), "rev-parse", "HEAD"], capture_output=True,
+                                  text=True, timeout=10)
+            dirty = subprocess.run(["git", "-C", str(PROJECT_ROOT), "status", "--porcelain", "--", "src"],
+                                   capture_output=True, text=True, timeout=10)
+            ok = head.returncode == 0 and (PROJECT_ROOT / "src" / "rotorstudy").is_dir()
+            _REVISION = (head.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")) if ok else "unknown"
+        except (OSError, subprocess.SubprocessError):
+            _REVISION = "unknown"
+    return _REVISION
+
+
 def provenance(system, extra: dict | None = None) -> dict:
     """Attributes that say where a result comes from."""
     case = system.case
     attrs = {
         "rotorstudy_version": __version__,
+        "code_revision": code_revision(),
         "case_name": case.name,
-        "case_file": case.source_path,
+        "case_file": project_path(case.source_path),
         "case_sha256": case.sha256,
-        "case_yaml": case.source_text,
-        "engine_file": system.engine.path,
+        "case_yaml": case.source_text.replace(case.engine_path, project_path(case.engine_path)),
+        "engine_file": project_path(system.engine.path),
         "engine_sha256": system.engine.sha256,
         "integrator": "generalized-alpha (Chung-Hulbert), Newton on link coordinates",
         "integration": json.dumps(case.integration, sort_keys=True),

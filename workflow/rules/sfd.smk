@@ -55,6 +55,7 @@ for _target, _spec in config["sfd"]["targets"].items():
             runs=[f"{RES}/sfd/{_target}/{sp}/{v}.nc" for sp in SFD_SPEEDS for v in sfd_variant_names()],
             resonance=f"{RES}/sfd/{_target}/resonance.nc",
             paper=str(ROOT / "config" / "paper_tables.yaml"),
+            engine=ENGINE,
             code=code("sfd_table"),
         output:
             table=f"{RES}/tables/{_spec['table']}.csv",

@@ -13,7 +13,7 @@ paths = iter(snakemake.input.runs)
 runs = {sp: {v: xr.load_dataset(next(paths)) for v in p.variants} for sp in p.speeds}
 paper = load_yaml(Path(snakemake.input.paper).read_bytes())[p.target_spec["table"]]["efficiency_percent"]
 table = sfd_efficiency_table(runs, p.sfd, p.node, paper)
-speeds = {sp: sfd_evaluation_rpm(p.target_spec, p.speed_ratio, runs[sp]["none"].attrs["engine_file"], sp,
+speeds = {sp: sfd_evaluation_rpm(p.target_spec, p.speed_ratio, snakemake.input.engine, sp,
                                  snakemake.input.resonance) for sp in p.speeds}
 write_sfd_table(table, snakemake.output.table, p.target, p.node, speeds)
 rpm, why = speeds["resonance"]

@@ -276,7 +276,7 @@ def _stalled(value: float, earlier: list) -> bool:
 
 
 def run_operating_point(system: System, state: State | None = None, record_nodes=None,
-                        max_transient_revolutions=None, decay_time=None) -> tuple:
+                        max_transient_revolutions=None, decay_time=None, progress=None) -> tuple:
     """Integrate until the motion has settled, then return the recorded steady state.
 
     The test (see the module docstring) compares the recorded nodes' motion
@@ -306,6 +306,9 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
     decay_time : float, optional
         Decay time of the least-damped mode, s (default: computed from the
         linearised engine at this speed).
+    progress : callable, optional
+        Called after every test as ``progress(transient, cap, orbit, statistics)``
+        (revolutions so far and at most; the two residuals).
 
     Returns
     -------
@@ -352,6 +355,9 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
         history.append((done, orbit, stats))
         transient = done - plan.record
         residual, stat_residual = orbit, stats
+        if progress is not None:
+            progress(max(transient, 0) / system.steps_per_revolution,
+                     plan.max_transient / system.steps_per_revolution, orbit, stats)
         if (transient >= plan.min_transient and (orbit <= tol or _stalled(orbit, [o for o, _ in earlier]))
                 and (stats <= tol or _stalled(stats, [st for _, st in earlier]))):
             settled = True
