@@ -11,7 +11,8 @@ for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 
 report: "workflow/report/workflow.rst"
 
-# the paper's study by default; `--configfile other.yaml` replaces it instead of merging into it
+# the paper's study by default; `--configfile other.yaml` replaces it, and
+# `--configfile config/config.yaml changes.yaml` merges changes.yaml over it (later files win, key by key)
 if not workflow.overwrite_configfiles:
 
     configfile: "config/config.yaml"
@@ -19,9 +20,18 @@ if not workflow.overwrite_configfiles:
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/modal.smk"
-include: "workflow/rules/vc.smk"
 include: "workflow/rules/sweeps.smk"
-include: "workflow/rules/sfd.smk"
+
+
+# the varying-compliance runs (Figs 8-9) and the SFD design study (Tables 6-7) are optional sections
+if "vc" in config:
+
+    include: "workflow/rules/vc.smk"
+
+
+if "sfd" in config:
+
+    include: "workflow/rules/sfd.smk"
 
 
 rule all:

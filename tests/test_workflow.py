@@ -168,3 +168,24 @@ def test_a_running_study_keeps_its_lock(tmp_path):
         fake.wait()
     assert mod.unlock_if_stale(tmp_path)
     assert not (locks / "0.input.lock").exists()
+
+
+def test_example_engine_and_study(tmp_path):
+    """examples/rub_rig: an engine of its own (one spool, an SFD, a casing, a rub) and a study
+    with its own figure names, a parameter map and no vc/sfd sections, end to end."""
+    import csv
+
+    proc = smk("-j2", "--configfile", str(ROOT / "examples" / "rub_rig" / "study.yaml"), "--directory", str(tmp_path))
+    assert proc.returncode == 0, proc.stderr[-4000:]
+    res = tmp_path / "results"
+    for f in ["figures/rig_disk_no_rub.png", "figures/rig_disk_rub.png", "figures/rig_journal_rub.png",
+              "figures/rig_rub_stiffness.png", "figures/engine_geometry.png", "figures/campbell.png",
+              "tables/rig_rub_stiffness.csv", "tables/steady_states.csv", "sweeps/no_rub.nc", "sweeps/rub.nc"]:
+        assert (res / f).stat().st_size > 0, f
+    assert not (res / "tables" / "table3.csv").exists() and not (res / "tables" / "regimes_vs_paper.md").exists()
+    rows = {r["study"]: r for r in csv.DictReader(l for l in open(res / "tables" / "steady_states.csv")
+                                                  if not l.startswith("#"))}
+    assert float(rows["no_rub"]["settled_percent"]) >= 90.0
+    ds = xr.load_dataset(res / "sweeps" / "rub.nc")
+    assert list(ds["node"].values) == [4, 1]
+    assert float(ds["rpm"].values[-1]) == 12000.0

@@ -163,6 +163,57 @@ def bifurcation_figure(ds, node: int, spool: str, fig_name: str, description: st
     return fig
 
 
+def response_figure(ds, study: str, description: str):
+    """Peak-to-peak x and y of every recorded node against the reference spool's speed (one
+    panel per node; run-down dashed), unsettled speeds marked, diverged speeds as gaps."""
+    plt = _plt()
+    nodes = [int(n) for n in ds["node"].values]
+    fig, axes = plt.subplots(len(nodes), 1, figsize=(9.5, 2.6 * len(nodes) + 0.8), sharex=True, squeeze=False)
+    ref = [v for v in ds.data_vars if v.startswith("rpm_")]
+    speed_name = "rpm"
+    for ax, node in zip(axes[:, 0], nodes):
+        for b in ds["branch"].values:
+            style = "--" if str(b) == "down" else "-"
+            speed = ds[speed_name].values
+            for d, col in (("x", "tab:blue"), ("y", "tab:red")):
+                pp = ds["peak_to_peak"].sel(branch=b, node=node, direction=d).values * 1e6
+                ax.plot(speed, pp, style, color=col, lw=1.0, label=f"{d}" + (" (run-down)" if style == "--" else ""))
+            if "settled" in ds:
+                loose = (ds["settled"].sel(branch=b).values == 0) & ~ds["diverged"].sel(branch=b).values.astype(bool)
+                pp = ds["peak_to_peak"].sel(branch=b, node=node, direction="y").values * 1e6
+                ax.plot(speed[loose], pp[loose], "x", color="0.4", ms=4, label="unsettled" if loose.any() else None)
+        ax.set_ylabel(f"node {node}\npeak-to-peak (um)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="upper left", ncol=4)
+    axes[-1, 0].set_xlabel(f"reference spool speed (rpm){'; ' + ', '.join(ref) + ' in the dataset' if ref else ''}")
+    fig.suptitle(f"{study}: steady response against speed ({description})", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def waterfall_figure(ds, node: int, study: str, description: str, branch: str | None = None):
+    """Spectra of node y against speed as a colour map (log amplitude), orders of the reference
+    spool on the vertical axis: the 1x, 2x, ... lines are horizontal, a component at a fixed
+    frequency (a natural frequency) falls as 1/speed."""
+    plt = _plt()
+    b = branch if branch is not None else ds["branch"].values[0]
+    amp = ds["spectrum"].sel(branch=b, node=node).values * 1e6  # (rpm, order)
+    orders = ds["order"].values
+    speed = ds["rpm"].values
+    fig, ax = plt.subplots(figsize=(9.5, 5.2))
+    finite = amp[np.isfinite(amp) & (amp > 0)]
+    top = float(finite.max()) if finite.size else 1.0
+    log_amp = np.log10(np.clip(np.nan_to_num(amp, nan=top * 1e-6), top * 1e-5, None))
+    mesh = ax.pcolormesh(speed, orders, log_amp.T, shading="nearest", cmap="magma", vmin=np.log10(top) - 4,
+                         vmax=np.log10(top))
+    fig.colorbar(mesh, ax=ax, label="log10 amplitude of y (um)")
+    ax.set_xlabel("reference spool speed (rpm)")
+    ax.set_ylabel("frequency / reference spool speed (orders)")
+    ax.set_title(f"{study}: node {node} y spectra against speed ({description}; {b} branch)", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
 def sfd_step_figure(runs: dict, sfd: dict, step: str, node: int, target: str, rpm: float, why: str = ""):
     """Steady response of a node for the variants of one SFD step and without oil film
     (``why``: where the evaluation speed ``rpm`` of rotor1 comes from)."""

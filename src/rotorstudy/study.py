@@ -18,7 +18,7 @@ from .analysis.regimes import REGIMES, classify, incommensurate_peaks, poincare_
 from .analysis.signals import amplitude_spectrum, peak_to_peak, poincare_section
 from .engine.kinematics import RPM, spool_speeds
 from .engine.model import load_engine
-from .io import write_csv
+from .io import code_revision, project_path, write_csv
 from .solver import (SimulationError, build_system, case_from_dict, restart_state, run_operating_point,
                      section_clocks, start_state)
 from .solver.simulate import forcing_period_revolutions, record_lengths
@@ -43,10 +43,12 @@ def deep_merge(base: dict, over: dict) -> dict:
 MAX_SWEEP_SPEEDS = 20000
 
 
-def validate_config(config: dict, schema_path, filename: str = "config/config.yaml", root=None) -> None:
+def validate_config(config: dict, schema_path, filename: str = "config/config.yaml", root=None,
+                    sources=None) -> None:
     """Check the workflow config before any job runs; every problem at once, one line each.
 
-    The JSON schema; duplicate keys in the file (Snakemake's reader keeps the last); the case
+    The JSON schema; duplicate keys in the files ``sources`` (default: ``filename``; Snakemake's
+    reader keeps the last), ``filename`` naming them all in the messages; the case
     keys of ``defaults`` and of every study, map variant, ``vc`` and ``sfd`` block against the
     case schema; support groups; every study's speed grid; and, against the engine (``root``:
     the directory the config's ``engine`` path is relative to), every SFD, spring, node and
@@ -54,12 +56,13 @@ def validate_config(config: dict, schema_path, filename: str = "config/config.ya
     """
     from .solver.case import CASE_SCHEMA, CaseError, reference_problems
 
-    path = Path(filename)
-    if path.is_file():
-        try:
-            load_yaml(path.read_bytes())
-        except Exception as exc:  # noqa: BLE001 - a YAML error of any kind, reported with the file
-            raise ConfigError(f"{filename}: not valid YAML: {exc}") from exc
+    for source in (sources if sources is not None else [filename]):
+        path = Path(source)
+        if path.is_file():
+            try:
+                load_yaml(path.read_bytes())
+            except Exception as exc:  # noqa: BLE001 - a YAML error of any kind, reported with the file
+                raise ConfigError(f"{source}: not valid YAML: {exc}") from exc
     schema = load_yaml(Path(schema_path).read_bytes())
     problems = schema_problems(config, schema, finite=False)
     if problems:  # the checks below read the structure the schema guarantees
@@ -68,7 +71,8 @@ def validate_config(config: dict, schema_path, filename: str = "config/config.ya
                 for p, v in non_finite_numbers(config)]
     partial_case = {k: v for k, v in CASE_SCHEMA.items() if k != "required"}
     groups = config["support_groups"]
-    blocks = [(f"studies.{k}", v) for k, v in config["studies"].items()] + [("vc", config["vc"]), ("sfd", config["sfd"])]
+    blocks = [(f"studies.{k}", v) for k, v in config["studies"].items()]
+    blocks += [(k, config[k]) for k in ("vc", "sfd") if k in config]
     for m, spec in (config.get("maps") or {}).items():
         blocks += [(f"maps.{m}.variants.{v}", b) for v, b in spec["variants"].items()]
     problems += schema_problems(config["defaults"], partial_case, ("defaults",))
@@ -120,7 +124,7 @@ def _engine_reference_problems(config, root, CaseError, reference_problems) -> l
         return f"maps.{m}.variants.{v} (parameter value {i})"
 
     blocks = [(where_of(k), v) for k, v in all_studies(config).items()]
-    blocks += [("vc", config["vc"]), ("sfd", config["sfd"])]
+    blocks += [(k, config[k]) for k in ("vc", "sfd") if k in config]
     for where, block in blocks:
         try:
             case = case_from_dict(case_dict(config, block, root), where)
@@ -146,13 +150,13 @@ def _engine_reference_problems(config, root, CaseError, reference_problems) -> l
             problems.append(f"maps.{m}.node: {spec['node']!r} is not in the engine; allowed: a node of the engine")
         if spec["spool"] not in engine.spools:
             problems.append(f"maps.{m}.spool: {spec['spool']!r} is not a spool; allowed: {', '.join(engine.spools)}")
-    for fig, f in config["vc"]["figures"].items():
+    for fig, f in config.get("vc", {"figures": {}})["figures"].items():
         for i, n in enumerate(f["nodes"]):
             if n not in engine.node_z:
                 problems.append(f"vc.figures.{fig}.nodes[{i}]: {n!r} is not in the engine; allowed: a node of the engine")
         if f["rotor"] not in engine.spools:
             problems.append(f"vc.figures.{fig}.rotor: {f['rotor']!r} is not a spool; allowed: {', '.join(engine.spools)}")
-    for t, spec in config["sfd"]["targets"].items():
+    for t, spec in config.get("sfd", {"targets": {}})["targets"].items():
         if spec["node"] not in engine.node_z:
             problems.append(f"sfd.targets.{t}.node: {spec['node']!r} is not in the engine; allowed: a node of the engine")
         if spec["spool"] not in engine.spools:
@@ -284,6 +288,24 @@ def regime_indicators(t, q, section, stride, f0, steps_per_revolution, settings,
             "zero_one_K": k01, "regime_code": REGIMES.index(label)}
 
 
+#: the highest order of the reference spool's speed kept in a sweep's spectra (the blade
+#: passing of the paper's rub, 20x, is above; the VC orders 6.75 and 7.2 and their sidebands below)
+SPECTRUM_MAX_ORDER = 12.0
+
+
+def order_spectrum(t: np.ndarray, y: np.ndarray, f_ref: float, max_order: float = SPECTRUM_MAX_ORDER):
+    """Amplitude spectra of the columns of ``y`` against orders of ``f_ref`` (Hz), up to
+    ``max_order``: ``(orders, amplitude)`` with amplitude of shape (orders, columns). The
+    record is whole forcing periods, so the orders are the same at every speed of a sweep."""
+    amps = []
+    for j in range(y.shape[1]):
+        f, a = amplitude_spectrum(t, y[:, j])
+        amps.append(a)
+    orders = f / f_ref
+    keep = orders <= max_order + 1e-9
+    return orders[keep], np.stack(amps, axis=1)[keep]
+
+
 def whirl_direction(q: np.ndarray, v: np.ndarray) -> float:
     """Sense of a node's whirl about its mean position, from -1 (backward) to +1 (forward).
 
@@ -381,6 +403,7 @@ def sweep_chunk(case_doc: dict, rpms, first_max_transient: float, name: str,
         "regime_code": np.full((len(rpms), len(nodes)), REGIMES.index("diverged"), dtype=np.int32),
     }
     whirl = np.full((len(rpms), len(nodes)), np.nan)
+    spectra = spectrum_orders = None  # (speed, order, node): y amplitude against orders of the reference spool
     work = {k: np.zeros(len(rpms), dtype=np.int64) for k in WORK_VARS}
     diverged = np.zeros(len(rpms), dtype=bool)
     messages = []
@@ -395,6 +418,9 @@ def sweep_chunk(case_doc: dict, rpms, first_max_transient: float, name: str,
             label, stride = classifier_section(system)
             t_f = forcing_period_revolutions(system)
             _, record_revs = record_lengths(system)
+            # the record is whole revolutions: its spectral bins are k / record_revs orders
+            spectrum_orders = np.arange(int(SPECTRUM_MAX_ORDER * record_revs + 1e-9) + 1) / record_revs
+            spectra = np.full((len(rpms), len(spectrum_orders), len(nodes)), np.nan)
             sections = {lab: np.full((len(rpms), int(record_revs * order + 1e-9) + 1, len(nodes), 2), np.nan)
                         for lab, (sp, order) in system.sections().items()
                         for order in [order * system.omegas[sp] / system.reference_omega]}
@@ -435,6 +461,9 @@ def sweep_chunk(case_doc: dict, rpms, first_max_transient: float, name: str,
             sections[lab][i] = arr[:k].reshape(k, len(nodes), 2)
         f0 = system.reference_omega / (2 * np.pi) / (t_f if np.isfinite(t_f) else 1.0)
         vq = rec.v.reshape(len(rec.t), len(nodes), 2)
+        _, amp = order_spectrum(rec.t, q[:, :, 1], system.reference_omega / (2 * np.pi))
+        k = min(len(amp), spectra.shape[1])
+        spectra[i, :k] = amp[:k]
         for j in range(len(nodes)):
             whirl[i, j] = whirl_direction(q[:, j, :], vq[:, j, :])
             sec = sections[label][i, :, j, :] if label else None
@@ -466,6 +495,11 @@ def sweep_chunk(case_doc: dict, rpms, first_max_transient: float, name: str,
     }
     for key, val in indicators.items():
         ds[key] = (("rpm", "node"), val, attrs[key])
+    if spectra is not None:
+        ds = ds.assign_coords(order=("order", spectrum_orders, {
+            "units": "1", "long_name": "frequency in orders of the reference spool's speed"}))
+        ds["spectrum"] = (("rpm", "order", "node"), spectra, {
+            "units": "m", "long_name": "amplitude spectrum of y over the record (Hann window, mean removed)"})
     ds["whirl_direction"] = (("rpm", "node"), whirl, {
         "units": "1", "long_name": "sense of whirl about the mean position: +1 forward (with the spin), -1 backward"})
     for key, (units, long_name) in SETTLING_VARS.items():
@@ -484,8 +518,9 @@ def sweep_chunk(case_doc: dict, rpms, first_max_transient: float, name: str,
         ds["rpm_" + s] = ("rpm", np.asarray(rpms, float) * per_rpm, {"units": "rpm", "long_name": f"speed of {s}"})
     common = system.spool_period() if system is not None else None
     ds.attrs.update({
-        "study": name, "rotorstudy_version": __version__, "case_yaml": case.source_text,
-        "engine_file": engine.path, "engine_sha256": engine.sha256,
+        "study": name, "rotorstudy_version": __version__, "code_revision": code_revision(),
+        "case_yaml": case.source_text.replace(case.engine_path, project_path(case.engine_path)),
+        "engine_file": project_path(engine.path), "engine_sha256": engine.sha256,
         "speed_ratio": float(case.speed_ratio) if case.speed_ratio is not None else float("nan"),
         "common_period_revolutions": float("nan") if common is None else float(common),
         "forcing_period_revolutions": float(t_f) if system is not None else float("nan"),

@@ -12,10 +12,10 @@ from rotorstudy.yamlio import numbers_as_floats
 
 ROOT = Path(workflow.basedir)
 numbers_as_floats(config)  # Snakemake reads YAML 1.1, where 1.0e8 is a string
+CONFIG_FILES = [str(f) for f in workflow.overwrite_configfiles] or ["config/config.yaml"]
 try:
     validate_config(config, ROOT / "workflow" / "schemas" / "config.schema.yaml",
-                    filename=str(workflow.overwrite_configfiles[0]) if workflow.overwrite_configfiles else "config/config.yaml",
-                    root=ROOT)
+                    filename=" + ".join(CONFIG_FILES), root=ROOT, sources=CONFIG_FILES)
 except ConfigError as exc:  # a bad config is the user's to fix: the message, not a traceback
     sys.exit(f"rotorstudy: the study config has problems; nothing was run:\n{exc}")
 
@@ -64,19 +64,26 @@ def map_sweeps(name):
     return [f"{RES}/sweeps/{study}.nc" for study in STUDIES if study.startswith(f"{name}__")]
 
 
+PAPER = config.get("paper", True)  # the outputs that compare with the paper (false for another engine)
+CRITICAL_FIGURES = ("fig10a", "fig11a")  # the paper's first critical speeds are read from these
+
+
 def all_outputs():
-    out = [f"{RES}/tables/table3.csv", f"{RES}/figures/fig07_modes.png", f"{RES}/figures/campbell.png",
-           f"{RES}/figures/engine_geometry.png", f"{RES}/tables/critical_speeds.csv"]
-    out += [f"{RES}/figures/{fig}.png" for fig in config["vc"]["figures"]]
+    out = [f"{RES}/figures/campbell.png", f"{RES}/figures/engine_geometry.png"]
+    if PAPER:
+        out += [f"{RES}/tables/table3.csv", f"{RES}/figures/fig07_modes.png", f"{RES}/tables/regimes_vs_paper.md"]
+        if any(f in FIGURES for f in CRITICAL_FIGURES):
+            out.append(f"{RES}/tables/critical_speeds.csv")
+    out += [f"{RES}/figures/{fig}.png" for fig in config.get("vc", {"figures": {}})["figures"]]
     for study in config["studies"]:
         out.append(f"{RES}/sweeps/{study}.nc")
         out += study_figures(study)
         out += [f"{RES}/tables/regimes_{fig}.csv" for fig in config["studies"][study]["figures"]]
-    out.append(f"{RES}/tables/regimes_vs_paper.md")
     out.append(f"{RES}/tables/steady_states.csv")
+    out += [f"{RES}/figures/sweeps/{study}_{kind}.png" for study in STUDIES for kind in ("response", "waterfall")]
     for name in config.get("maps") or {}:
         out += [f"{RES}/figures/{name}.png", f"{RES}/tables/{name}.csv"]
-    for target, t in config["sfd"]["targets"].items():
+    for target, t in config.get("sfd", {"targets": {}})["targets"].items():
         out.append(f"{RES}/tables/{t['table']}.csv")
         out += [f"{RES}/figures/{t['figure']}{step}.png" for step in config["sfd"]["steps"]]
     return out

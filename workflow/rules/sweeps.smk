@@ -42,6 +42,25 @@ rule gather_sweep:
         "../scripts/gather_sweep.py"
 
 
+rule sweep_overview:
+    input:
+        sweep=f"{RES}/sweeps/{{study}}.nc",
+        code=code("sweep_overview"),
+    output:
+        response=report(f"{RES}/figures/sweeps/{{study}}_response.png", caption="../report/sweep_overview.rst",
+                        category="Response and spectra against speed"),
+        waterfall=report(f"{RES}/figures/sweeps/{{study}}_waterfall.png", caption="../report/sweep_overview.rst",
+                         category="Response and spectra against speed"),
+    params:
+        description=lambda wc: STUDIES[wc.study]["description"],
+    log:
+        f"{RES}/logs/sweep_overview/{{study}}.log",
+    benchmark:
+        f"{RES}/benchmarks/snakemake/sweep_overview/{{study}}.tsv"
+    script:
+        "../scripts/sweep_overview.py"
+
+
 rule bifurcation_figure:
     # the figure and its regime table in one job (each is a second's work; a job's start-up is more)
     input:

@@ -3,7 +3,7 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 type: object
 additionalProperties: false
-required: [engine, support_groups, defaults, sweep, studies, vc, sfd]
+required: [engine, support_groups, defaults, sweep, studies]
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
   case: {type: object}
@@ -22,6 +22,11 @@ $defs:
       direction: {enum: [up, down, both]}
 properties:
   engine: {type: string}
+  paper:
+    description: >
+      draw the outputs that compare with the paper (Table 3, Fig 7, the critical speeds, regimes_vs_paper.md);
+      false for another engine's study. Default true.
+    type: boolean
   support_groups:
     type: object
     minProperties: 1
