@@ -110,6 +110,43 @@ def chunk_cost(repeat=3):
     return med, rpms, int(out["ds"]["steps"].values.sum())
 
 
+def shooting_cost(rpm=20100.0, repeat=3):
+    """One periodic orbit by shooting and its six largest Floquet multipliers, on the engine with
+    linear supports and the rub (Fig 14a's case), from the settled state of a time integration:
+    median wall times and the integrations over one forcing period (flow evaluations) each takes."""
+    from rotorstudy.solver import run_operating_point
+    from rotorstudy.solver.shooting import engine_flow, engine_scale, floquet_multipliers, periodic_orbit
+
+    case = case_from_dict(dict(BASE, supports=dict(variant="linear", springs=GROUP2),
+                               rub=dict(enabled=True, k_c=1e9)))
+    s = build_system(case, rpm)
+    _, state = run_operating_point(s)
+    flow, steps = engine_flow(s, state.angles)
+    x0 = np.concatenate([state.q, state.v])
+    scale = engine_scale(s, x0)
+    out = {}
+
+    def solve():
+        out["orbit"] = periodic_orbit(flow, x0, scale, tol=1e-8)
+
+    def multipliers():
+        out["mu"] = floquet_multipliers(flow, out["orbit"].x, scale, k=6)
+
+    t_orbit, _ = median_time(solve, repeat)
+    calls = {"n": 0}
+
+    def counted(x):
+        calls["n"] += 1
+        return flow(x)
+
+    t_mu, _ = median_time(multipliers, repeat)
+    floquet_multipliers(counted, out["orbit"].x, scale, k=6)
+    return dict(rpm=rpm, state_size=2 * s.n, steps_per_flow=steps, orbit_wall_s=t_orbit,
+                orbit_flow_evaluations=out["orbit"].flow_evaluations, orbit_newton=out["orbit"].newton_iterations,
+                multipliers_wall_s=t_mu, multipliers_flow_evaluations=calls["n"],
+                largest_multiplier=float(np.abs(out["mu"][0])))
+
+
 def solve_ivp_baseline(rpm=10800.0, revolutions=2.0, settle_revolutions=40, samples_per_revolution=64):
     """RK45 (rtol 1e-6) on the same equations against our integrator, both against a fine reference.
 
@@ -258,6 +295,7 @@ def main():
                               us_per_step_all_in=1e6 * wall / chunk_steps,
                               note="nonlinear supports Group2 + rub, each speed integrated until settled "
                                    "(rotorstudy.solver.simulate), then 3 forcing periods recorded")
+    res["shooting"] = shooting_cost()
     res["solve_ivp_baseline"] = solve_ivp_baseline()
     res["peak_memory_chunk_mib"] = peak_memory_of_chunk()
     if args.scaling:
@@ -274,6 +312,11 @@ def main():
     print(f"{'us per evaluation, same t (Newton iteration)':<44} {fe['same_time']:>14.3f}")
     print(f"{'s per sweep chunk (16 speeds, with rub)':<44} {wall:>14.2f}")
     print(f"{'  the same per step (set-up, analysis incl.)':<44} {1e6 * wall / chunk_steps:>14.2f}")
+    sh = res["shooting"]
+    print(f"{'shooting: one periodic orbit (s), flows':<44} {sh['orbit_wall_s']:>14.3f} {sh['orbit_flow_evaluations']:>8d}"
+          f"   ({sh['state_size']} states, {sh['steps_per_flow']} steps per flow, linear supports + rub)")
+    print(f"{'shooting: six Floquet multipliers (s), flows':<44} {sh['multipliers_wall_s']:>14.3f} "
+          f"{sh['multipliers_flow_evaluations']:>8d}")
     b = res["solve_ivp_baseline"]
     print(f"{'solve_ivp RK45 wall (s), 2 revs at 10800':<44} {b['rk45_wall_s']:>14.3f}")
     print(f"{'Radau reference wall (s), same window':<44} {b['reference_wall_s']:>14.3f}")

@@ -1,4 +1,4 @@
-"""Command line: ``rotorstudy modal|campbell|calibrate|table3|run|plot``."""
+"""Command line: ``rotorstudy modal|campbell|calibrate|table3|run|orbit|plot``."""
 from __future__ import annotations
 
 import argparse
@@ -125,6 +125,36 @@ def _cmd_run(args) -> int:
     return 0
 
 
+def _cmd_orbit(args) -> int:
+    import numpy as np
+
+    from .solver import CaseError, build_system, load_case, run_operating_point
+    from .solver.shooting import engine_flow, engine_scale, floquet_multipliers, periodic_orbit, stability
+
+    case = load_case(args.case)
+    system = build_system(case, args.speed)
+    record, state = run_operating_point(system)
+    print(f"{system.describe()}: time integration {'settled' if record.settling.settled else 'NOT settled'} after "
+          f"{record.settling.transient_revolutions:g} revolutions")
+    try:
+        flow, steps = engine_flow(system, state.angles)
+    except ValueError as exc:
+        raise CaseError(str(exc)) from exc
+    x0 = np.concatenate([state.q, state.v])
+    scale = engine_scale(system, x0)
+    orbit = periodic_orbit(flow, x0, scale, tol=args.tol)
+    rec = system.assembly.dofs.indices(record.dofs)
+    ptp = float(np.ptp(record.q, axis=0).max())
+    print(f"shooting over the forcing period ({steps} steps): {'converged' if orbit.converged else 'NOT converged'}, "
+          f"residual {orbit.residual:.2g} after {orbit.newton_iterations} Newton updates, "
+          f"{orbit.flow_evaluations} integrations; orbit - integration at the recorded nodes: "
+          f"{np.abs(orbit.x[rec] - x0[rec]).max() / ptp:.2g} of the peak-to-peak")
+    mu = floquet_multipliers(flow, orbit.x, scale, k=args.k)
+    print(f"Floquet multipliers (largest {args.k}): " + ", ".join(f"{m:.4g}" for m in mu))
+    print(f"|mu|max = {np.abs(mu).max():.4g}: {stability(mu)}")
+    return 0 if orbit.converged else 1
+
+
 def _cmd_plot(args) -> int:
     import xarray as xr
 
@@ -184,6 +214,13 @@ def build_parser() -> argparse.ArgumentParser:
     r.set_defaults(func=_cmd_run)
 
     pl = sub.add_parser("plot", help="time trace, orbit, Poincare section and spectrum of a run")
+    o = sub.add_parser("orbit", help="the periodic orbit through a settled state by shooting, and its Floquet "
+                                     "multipliers")
+    o.add_argument("case")
+    o.add_argument("--speed", type=float, required=True, help="rotor1 (reference spool) speed, rpm")
+    o.add_argument("--tol", type=float, default=1e-8, help="residual |Phi_T(x) - x| / scale to stop at")
+    o.add_argument("-k", type=int, default=6, help="how many multipliers")
+    o.set_defaults(func=_cmd_orbit)
     pl.add_argument("result")
     pl.add_argument("-o", "--output", default=None, help="folder for the PNGs (default: beside the result)")
     pl.add_argument("--nodes", type=int, nargs="*")

@@ -1,0 +1,256 @@
+"""Periodic orbits by shooting, and their Floquet multipliers.
+
+A periodic steady state of period ``T`` is a fixed point of the flow map over
+one period, ``Phi_T(x) = x``, with ``x`` the full state (displacements and
+velocities) at a Poincare section. :func:`periodic_orbit` solves
+``Phi_T(x) - x = 0`` by Newton's method with the linear systems solved by
+GMRES, matrix-free: the product of the monodromy matrix ``M = dPhi_T/dx`` with
+a vector is a directional difference of two integrations over one period.
+:func:`floquet_multipliers` gives the eigenvalues of ``M`` of largest modulus
+(ARPACK on the same products): the orbit is stable when all of them lie inside
+the unit circle; a real multiplier through +1 marks a fold, through -1 a period
+doubling, a complex pair a Neimark-Sacker bifurcation.
+
+Both work on any flow map ``x -> Phi_T(x)`` (a NumPy function), scaled by a
+vector of typical magnitudes so that displacements (m) and velocities (m/s)
+weigh alike; :func:`engine_flow` is the flow map of an engine over its forcing
+period, integrated with the study's generalized-alpha step.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.sparse.linalg import LinearOperator, eigs, gmres
+
+
+@dataclass
+class PeriodicOrbit:
+    """A fixed point of a flow map over one period.
+
+    ``x`` the state at the section; ``residual`` ``max |Phi_T(x) - x|`` in
+    units of ``scale`` (relative when ``scale`` is the response's size);
+    ``flow_evaluations`` the integrations over one period it took.
+    """
+
+    x: np.ndarray
+    residual: float
+    converged: bool
+    newton_iterations: int
+    flow_evaluations: int
+    history: list = field(default_factory=list)
+
+
+class _Counted:
+    """A flow map in scaled coordinates ``z = x / scale`` that counts its evaluations."""
+
+    def __init__(self, flow, scale):
+        self.flow = flow
+        self.scale = np.asarray(scale, float)
+        self.calls = 0
+
+    def __call__(self, z):
+        self.calls += 1
+        return self.flow(z * self.scale) / self.scale
+
+
+def _monodromy_operator(phi, z, phi_z, fd_step):
+    """``v -> M v`` by a one-sided difference of step ``fd_step`` (scaled units) along ``v``."""
+    n = len(z)
+
+    def matvec(v):
+        v = np.asarray(v, float).ravel()
+        nv = np.linalg.norm(v)
+        if nv == 0.0:
+            return np.zeros(n)
+        e = fd_step / nv
+        return (phi(z + e * v) - phi_z) / e
+
+    return LinearOperator((n, n), matvec=matvec, dtype=float)
+
+
+def newton_update(phi, z, phi_z, fd_step, gmres_rtol, max_krylov):
+    """One Newton update of ``Phi(z) - z = 0``: solve ``(M - I) dz = -(Phi(z) - z)`` by GMRES.
+
+    Returns ``(dz, info)`` with ``info`` GMRES's flag (0: converged to ``gmres_rtol``).
+    """
+    M = _monodromy_operator(phi, z, phi_z, fd_step)
+    n = len(z)
+    A = LinearOperator((n, n), matvec=lambda v: M.matvec(v) - np.asarray(v, float).ravel(), dtype=float)
+    dz, info = gmres(A, -(phi_z - z), rtol=gmres_rtol, restart=min(max_krylov, n), maxiter=1)
+    return dz, info
+
+
+def periodic_orbit(flow, x0, scale, tol=1e-6, max_newton=15, fd_step=1e-6, gmres_rtol=1e-3,
+                   max_krylov=80) -> PeriodicOrbit:
+    """Solve ``flow(x) = x`` from ``x0`` by Newton-GMRES (see the module docstring).
+
+    Parameters
+    ----------
+    flow : callable
+        ``x -> Phi_T(x)``, the state one period later.
+    x0 : ndarray
+        Start (for instance the settled state of a time integration at the section).
+    scale : ndarray
+        Typical magnitude of each component; the residual and the steps are measured in
+        these units.
+    tol : float
+        Converged when ``max |Phi_T(x) - x| / scale <= tol``.
+    fd_step : float
+        Length (scaled units) of the directional differences.
+    gmres_rtol, max_krylov :
+        Relative tolerance and largest Krylov space of each linear solve.
+
+    Returns
+    -------
+    PeriodicOrbit
+        With the number of Newton updates and of flow evaluations. Each update is
+        damped (halved, up to 6 times) until the residual falls.
+    """
+    phi = _Counted(flow, scale)
+    z = np.asarray(x0, float) / phi.scale
+    phi_z = phi(z)
+    res = float(np.max(np.abs(phi_z - z)))
+    history = [res]
+    it = 0
+    while res > tol and it < max_newton:
+        dz, _ = newton_update(phi, z, phi_z, fd_step, gmres_rtol, max_krylov)
+        lam = 1.0
+        for _ in range(7):
+            z_try = z + lam * dz
+            phi_try = phi(z_try)
+            res_try = float(np.max(np.abs(phi_try - z_try)))
+            if res_try < res:
+                break
+            lam *= 0.5
+        z, phi_z, res = z_try, phi_try, res_try
+        history.append(res)
+        it += 1
+    return PeriodicOrbit(x=z * phi.scale, residual=res, converged=res <= tol, newton_iterations=it,
+                         flow_evaluations=phi.calls, history=history)
+
+
+def floquet_multipliers(flow, x, scale, k=6, fd_step=1e-6, tol=1e-6) -> np.ndarray:
+    """The ``k`` Floquet multipliers of largest modulus of the periodic orbit through ``x``
+    (eigenvalues of the monodromy matrix, matrix-free ARPACK), largest modulus first."""
+    phi = _Counted(flow, scale)
+    z = np.asarray(x, float) / phi.scale
+    M = _monodromy_operator(phi, z, phi(z), fd_step)
+    n = len(z)
+    if k >= n - 1:  # ARPACK needs k < n - 1: build the matrix column by column instead
+        dense = np.column_stack([M.matvec(e) for e in np.eye(n)])
+        mu = np.linalg.eigvals(dense)
+    else:
+        mu = eigs(M, k=k, which="LM", tol=tol, return_eigenvectors=False, v0=np.ones(n) / np.sqrt(n))
+    return mu[np.argsort(-np.abs(mu))]
+
+
+def stability(multipliers, margin=1e-3) -> str:
+    """``stable`` if every multiplier is inside the unit circle by ``margin``, ``unstable`` if
+    one is outside by it, else ``marginal``."""
+    m = float(np.max(np.abs(multipliers)))
+    return "stable" if m < 1.0 - margin else ("unstable" if m > 1.0 + margin else "marginal")
+
+
+def engine_flow(system, angles, newton_tol=1e-13):
+    """The flow map of ``system`` over its forcing period from a section where the spools are
+    at ``angles`` (rad): ``x = (q, v) -> (q, v)`` one forcing period later, integrated with the
+    study's generalized-alpha step from the consistent acceleration.
+
+    Returns ``(flow, steps)``; the Newton tolerance of the link solve is tightened to
+    ``newton_tol`` (m) inside ``flow`` so that its differences are not the solver's noise.
+    """
+    from .simulate import State, advance
+
+    t_f = system.forcing_period()
+    if t_f is None:
+        raise ValueError(f"{system.describe()}: the forcing has no common period; a periodic orbit does not exist")
+    steps = float(t_f) * system.steps_per_revolution
+    if abs(steps - round(steps)) > 1e-9:
+        raise ValueError(f"{system.describe()}: a forcing period of {t_f} revolutions is not a whole number of "
+                         f"steps at {system.steps_per_revolution} per revolution")
+    steps = int(round(steps))
+    n = system.n
+    angles = np.asarray(angles, float).copy()
+    integ = system.case.integration
+
+    def flow(x):
+        q, v = x[:n].copy(), x[n:].copy()
+        st = State(0.0, q, v, system.acceleration(q, v, angles), angles.copy())
+        saved = integ["newton_tol"]
+        integ["newton_tol"] = min(saved, newton_tol)
+        try:
+            advance(system, st, steps)
+        finally:
+            integ["newton_tol"] = saved
+        return np.concatenate([st.q, st.v])
+
+    return flow, steps
+
+
+def bifurcation_type(multipliers) -> str:
+    """The kind of stability change a multiplier of largest modulus at (or just past) the unit
+    circle marks: ``fold`` (real, +1), ``period-doubling`` (real, -1) or ``Neimark-Sacker``
+    (a complex pair)."""
+    mu = multipliers[int(np.argmax(np.abs(multipliers)))]
+    if abs(mu.imag) > 1e-6 * abs(mu):
+        return "Neimark-Sacker"
+    return "fold" if mu.real > 0 else "period-doubling"
+
+
+def locate_stability_change(orbit_at, lo, hi, tol, x_lo=None):
+    """Bisect the parameter interval ``[lo, hi]``, where the largest Floquet multiplier crosses
+    the unit circle, down to ``tol``; ``orbit_at(p, x_guess) -> (x, multipliers)`` shoots the
+    orbit at parameter ``p`` from ``x_guess`` (the nearest orbit known).
+
+    Returns a dict with ``parameter`` (the middle of the final interval), ``interval``,
+    ``type`` (:func:`bifurcation_type` on the unstable side), and the multipliers on both sides.
+    """
+    x_lo, mu_lo = orbit_at(lo, x_lo)
+    x_hi, mu_hi = orbit_at(hi, x_lo)
+    g_lo, g_hi = np.abs(mu_lo).max() - 1.0, np.abs(mu_hi).max() - 1.0
+    if g_lo * g_hi > 0:
+        raise ValueError(f"no stability change between {lo} and {hi}: |mu|max - 1 = {g_lo:.3g}, {g_hi:.3g}")
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        x_mid, mu_mid = orbit_at(mid, x_lo)
+        g_mid = np.abs(mu_mid).max() - 1.0
+        if g_mid * g_lo > 0:
+            lo, x_lo, mu_lo, g_lo = mid, x_mid, mu_mid, g_mid
+        else:
+            hi, x_hi, mu_hi, g_hi = mid, x_mid, mu_mid, g_mid
+    unstable = mu_hi if g_hi > 0 else mu_lo
+    return dict(parameter=0.5 * (lo + hi), interval=(lo, hi), type=bifurcation_type(unstable),
+                multipliers_low=mu_lo, multipliers_high=mu_hi)
+
+
+def engine_orbit_at(case, angles, tol=1e-8, k=6, engine=None):
+    """``orbit_at(rpm, x_guess) -> (x, multipliers)`` for :func:`locate_stability_change`: the
+    engine's periodic orbit at ``rpm`` through the section where the spools are at ``angles``."""
+    from .system import build_system
+
+    cache = {}
+
+    def orbit_at(rpm, x_guess):
+        system = build_system(case, float(rpm), engine=engine, like=cache.get("system"))
+        cache["system"] = system
+        flow, _ = engine_flow(system, angles)
+        scale = engine_scale(system, x_guess)
+        orbit = periodic_orbit(flow, x_guess, scale, tol=tol)
+        if not orbit.converged:
+            raise ValueError(f"{system.describe()}: shooting did not converge (residual {orbit.residual:.3g})")
+        return orbit.x, floquet_multipliers(flow, orbit.x, scale, k=k)
+
+    return orbit_at
+
+
+def engine_scale(system, x) -> np.ndarray:
+    """A scale for engine states: the largest displacement magnitude of ``x`` for every
+    displacement, and that over the reference spool's angular speed for every velocity."""
+    n = system.n
+    d = max(float(np.max(np.abs(x[:n]))), 1e-12)
+    return np.concatenate([np.full(n, d), np.full(n, d * system.reference_omega)])
+
+
+__all__ = ["PeriodicOrbit", "periodic_orbit", "floquet_multipliers", "stability", "bifurcation_type",
+           "locate_stability_change", "engine_flow", "engine_orbit_at", "engine_scale", "newton_update"]

@@ -1,0 +1,148 @@
+"""Periodic orbits by shooting and their Floquet multipliers (rotorstudy.solver.shooting):
+a linear forced oscillator in closed form, the forced Duffing oscillator against harmonic
+balance and Liouville's formula, and the engine against its own time integration."""
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.linalg import expm
+
+from rotorstudy.solver.shooting import engine_flow, engine_scale, floquet_multipliers, periodic_orbit, stability
+
+
+def _linear_oscillator():
+    """Two masses on springs with damping, the first forced by cos(w t): x' = A x + b cos(w t)."""
+    m = np.diag([1.0, 0.5])
+    k = np.array([[3.0, -1.0], [-1.0, 1.0]])
+    c = 0.05 * k + 0.02 * m
+    mi = np.linalg.inv(m)
+    A = np.block([[np.zeros((2, 2)), np.eye(2)], [-mi @ k, -mi @ c]])
+    b = np.concatenate([np.zeros(2), mi @ np.array([1.0, 0.0])])
+    return A, b
+
+
+def test_linear_forced_oscillator_orbit_and_multipliers_in_closed_form():
+    A, b = _linear_oscillator()
+    w = 1.3
+    T = 2 * np.pi / w
+    P = np.linalg.solve(1j * w * np.eye(4) - A, b)  # x_p(t) = Re(P exp(i w t))
+    E = expm(A * T)
+
+    def flow(x):  # exact: homogeneous part decays by E, the particular part is periodic
+        return E @ (x - P.real) + P.real
+
+    orbit = periodic_orbit(flow, np.zeros(4), np.ones(4), tol=1e-12)
+    assert orbit.converged and orbit.newton_iterations <= 2
+    assert np.allclose(orbit.x, P.real, atol=1e-10)
+    mu = floquet_multipliers(flow, orbit.x, np.ones(4), k=4)
+    expected = np.exp(np.linalg.eigvals(A) * T)
+    assert np.allclose(np.sort(np.abs(mu)), np.sort(np.abs(expected)), rtol=1e-6)
+    assert np.allclose(np.sort_complex(mu), np.sort_complex(expected), atol=1e-6)
+    assert stability(mu) == "stable"
+
+
+DELTA, ALPHA, BETA, GAMMA, OMEGA = 0.1, 1.0, 0.2, 0.3, 1.25
+
+
+def _duffing_flow():
+    T = 2 * np.pi / OMEGA
+
+    def rhs(t, y):
+        return [y[1], GAMMA * np.cos(OMEGA * t) - DELTA * y[1] - ALPHA * y[0] - BETA * y[0] ** 3]
+
+    def flow(x):
+        return solve_ivp(rhs, (0.0, T), x, method="DOP853", rtol=1e-11, atol=1e-12).y[:, -1]
+
+    def first_harmonic(x):
+        t = np.linspace(0.0, T, 257)[:-1]
+        y = solve_ivp(rhs, (0.0, T), x, method="DOP853", rtol=1e-11, atol=1e-12, t_eval=t).y[0]
+        return 2 * abs(np.mean(y * np.exp(-1j * OMEGA * t)))
+
+    return flow, first_harmonic, T
+
+
+def _harmonic_balance_amplitudes():
+    """One-harmonic balance: A^2 [(alpha - w^2 + 3/4 beta A^2)^2 + (delta w)^2] = gamma^2."""
+    k, c = ALPHA - OMEGA ** 2, 0.75 * BETA
+    r = np.roots([c * c, 2 * k * c, k * k + (DELTA * OMEGA) ** 2, -GAMMA ** 2])
+    r = np.sort(r[np.abs(r.imag) < 1e-12].real)
+    return np.sqrt(r[r > 0])
+
+
+def test_duffing_three_orbits_match_harmonic_balance_and_liouville():
+    """Inside the fold pair of the hardening Duffing oscillator three periodic orbits coexist:
+    shooting from the harmonic-balance guesses finds each; their first-harmonic amplitudes are the
+    balance's within 3 % (the third harmonic it leaves out); the outer two are stable and the
+    middle one has a real multiplier above 1; every multiplier pair multiplies to exp(-delta T)."""
+    flow, first_harmonic, T = _duffing_flow()
+    amps = _harmonic_balance_amplitudes()
+    assert len(amps) == 3
+    verdicts = []
+    for a in amps:
+        phase = np.arctan2(DELTA * OMEGA, ALPHA - OMEGA ** 2 + 0.75 * BETA * a * a)
+        x0 = np.array([a * np.cos(phase), a * OMEGA * np.sin(phase)])
+        orbit = periodic_orbit(flow, x0, np.array([1.0, 1.0]), tol=1e-9)
+        assert orbit.converged, orbit.history
+        assert first_harmonic(orbit.x) == pytest.approx(a, rel=0.03)
+        mu = floquet_multipliers(flow, orbit.x, np.array([1.0, 1.0]), k=2)
+        assert np.prod(mu).real == pytest.approx(np.exp(-DELTA * T), rel=1e-4)
+        verdicts.append((stability(mu), mu))
+    assert [v for v, _ in verdicts] == ["stable", "unstable", "stable"]
+    mid = verdicts[1][1]
+    assert abs(mid[0].imag) < 1e-9 and mid[0].real > 1.0  # a fold's real multiplier, not a flip
+
+
+def test_engine_orbit_equals_the_settled_time_integration():
+    """The paper's engine on linear supports with the rub (Figs 14a/15a, k_c = 1e9 N/m) at
+    20100 rpm: from the settled state of the time integration, shooting on the full 304-state
+    forcing-period map converges, its orbit equals the integration's within 0.1 % of the
+    peak-to-peak, and it is stable."""
+    from conftest import ENGINE
+
+    from rotorstudy.solver import build_system, case_from_dict, run_operating_point
+
+    springs = {f"cage{i}": {"kx": k, "ky": k} for i, k in zip(range(1, 7), [5e7, 1.5e7, 1.5e7, 1e7, 5e7, 1.5e7])}
+    case = case_from_dict(dict(engine=str(ENGINE), speed_ratio=1.5, supports=dict(variant="linear", springs=springs),
+                               rub=dict(enabled=True, k_c=1e9, n_blades=20, friction=0.3, gap=1e-6, depth=5e-6),
+                               unbalance=[dict(node=5, value=1e-5), dict(node=14, value=2e-5)], record_nodes=[5, 14]))
+    s = build_system(case, 20100.0)
+    rec, state = run_operating_point(s)
+    assert rec.settling.settled
+    flow, steps = engine_flow(s, state.angles)
+    assert steps == int(float(s.forcing_period()) * s.steps_per_revolution)
+    x0 = np.concatenate([state.q, state.v])
+    scale = engine_scale(s, x0)
+    orbit = periodic_orbit(flow, x0, scale, tol=1e-8)
+    assert orbit.converged, orbit.history
+    rec_dofs = s.assembly.dofs.indices(rec.dofs)
+    ptp = np.ptp(rec.q, axis=0).max()
+    assert np.abs(orbit.x[rec_dofs] - x0[rec_dofs]).max() < 1e-3 * ptp
+    mu = floquet_multipliers(flow, orbit.x, scale, k=6)
+    assert stability(mu) == "stable"
+
+
+def test_engine_period_doubling_where_the_sweep_turns_period_two():
+    """Figs 14b/15b's case (linear supports, rub k_c = 2e8 N/m): the sweep records period-1 at
+    24600 rpm and period-2 from 24750 rpm. Shooting finds the period-1 orbit on both sides; its
+    largest multiplier is real and crosses -1 (a period doubling) inside that interval, located
+    by bisection to 10 rpm; at 25050 rpm, labelled period-2 by the classifier from the time
+    integration, the period-1 orbit is unstable by its multiplier below -1."""
+    from conftest import ENGINE
+
+    from rotorstudy.solver import build_system, case_from_dict, run_operating_point
+    from rotorstudy.solver.shooting import bifurcation_type, engine_orbit_at, locate_stability_change
+
+    springs = {f"cage{i}": {"kx": k, "ky": k} for i, k in zip(range(1, 7), [5e7, 1.5e7, 1.5e7, 1e7, 5e7, 1.5e7])}
+    case = case_from_dict(dict(engine=str(ENGINE), speed_ratio=1.5, supports=dict(variant="linear", springs=springs),
+                               rub=dict(enabled=True, k_c=2e8, n_blades=20, friction=0.3, gap=1e-6, depth=5e-6),
+                               unbalance=[dict(node=5, value=1e-5), dict(node=14, value=2e-5)], record_nodes=[5, 14]))
+    s = build_system(case, 24600.0)
+    rec, state = run_operating_point(s)
+    assert rec.settling.settled
+    orbit_at = engine_orbit_at(case, state.angles, engine=s.engine)
+    x = np.concatenate([state.q, state.v])
+    _, mu_p2 = orbit_at(25050.0, x)
+    assert bifurcation_type(mu_p2) == "period-doubling" and mu_p2[0].real < -1.05
+    found = locate_stability_change(orbit_at, 24600.0, 25050.0, 10.0, x_lo=x)
+    assert found["type"] == "period-doubling"
+    assert 24600.0 < found["parameter"] < 24750.0
+    assert found["interval"][1] - found["interval"][0] <= 10.0
