@@ -91,20 +91,26 @@ def test_duffing_three_orbits_match_harmonic_balance_and_liouville():
     assert abs(mid[0].imag) < 1e-9 and mid[0].real > 1.0  # a fold's real multiplier, not a flip
 
 
+def _linear_support_rub_case(k_c):
+    """The paper's engine on linear supports (Group2 springs) with the rub, as Figs 14-15."""
+    from conftest import ENGINE
+
+    from rotorstudy.solver import case_from_dict
+
+    springs = {f"cage{i}": {"kx": k, "ky": k} for i, k in zip(range(1, 7), [5e7, 1.5e7, 1.5e7, 1e7, 5e7, 1.5e7])}
+    return case_from_dict(dict(engine=str(ENGINE), speed_ratio=1.5, supports=dict(variant="linear", springs=springs),
+                               rub=dict(enabled=True, k_c=k_c, n_blades=20, friction=0.3, gap=1e-6, depth=5e-6),
+                               unbalance=[dict(node=5, value=1e-5), dict(node=14, value=2e-5)], record_nodes=[5, 14]))
+
+
 def test_engine_orbit_equals_the_settled_time_integration():
     """The paper's engine on linear supports with the rub (Figs 14a/15a, k_c = 1e9 N/m) at
     20100 rpm: from the settled state of the time integration, shooting on the full 304-state
     forcing-period map converges, its orbit equals the integration's within 0.1 % of the
     peak-to-peak, and it is stable."""
-    from conftest import ENGINE
+    from rotorstudy.solver import build_system, run_operating_point
 
-    from rotorstudy.solver import build_system, case_from_dict, run_operating_point
-
-    springs = {f"cage{i}": {"kx": k, "ky": k} for i, k in zip(range(1, 7), [5e7, 1.5e7, 1.5e7, 1e7, 5e7, 1.5e7])}
-    case = case_from_dict(dict(engine=str(ENGINE), speed_ratio=1.5, supports=dict(variant="linear", springs=springs),
-                               rub=dict(enabled=True, k_c=1e9, n_blades=20, friction=0.3, gap=1e-6, depth=5e-6),
-                               unbalance=[dict(node=5, value=1e-5), dict(node=14, value=2e-5)], record_nodes=[5, 14]))
-    s = build_system(case, 20100.0)
+    s = build_system(_linear_support_rub_case(1e9), 20100.0)
     rec, state = run_operating_point(s)
     assert rec.settling.settled
     flow, steps = engine_flow(s, state.angles)
@@ -126,15 +132,10 @@ def test_engine_period_doubling_where_the_sweep_turns_period_two():
     largest multiplier is real and crosses -1 (a period doubling) inside that interval, located
     by bisection to 10 rpm; at 25050 rpm, labelled period-2 by the classifier from the time
     integration, the period-1 orbit is unstable by its multiplier below -1."""
-    from conftest import ENGINE
-
-    from rotorstudy.solver import build_system, case_from_dict, run_operating_point
+    from rotorstudy.solver import build_system, run_operating_point
     from rotorstudy.solver.shooting import bifurcation_type, engine_orbit_at, locate_stability_change
 
-    springs = {f"cage{i}": {"kx": k, "ky": k} for i, k in zip(range(1, 7), [5e7, 1.5e7, 1.5e7, 1e7, 5e7, 1.5e7])}
-    case = case_from_dict(dict(engine=str(ENGINE), speed_ratio=1.5, supports=dict(variant="linear", springs=springs),
-                               rub=dict(enabled=True, k_c=2e8, n_blades=20, friction=0.3, gap=1e-6, depth=5e-6),
-                               unbalance=[dict(node=5, value=1e-5), dict(node=14, value=2e-5)], record_nodes=[5, 14]))
+    case = _linear_support_rub_case(2e8)
     s = build_system(case, 24600.0)
     rec, state = run_operating_point(s)
     assert rec.settling.settled
