@@ -147,3 +147,23 @@ def test_engine_period_doubling_where_the_sweep_turns_period_two():
     assert found["type"] == "period-doubling"
     assert 24600.0 < found["parameter"] < 24750.0
     assert found["interval"][1] - found["interval"][0] <= 10.0
+
+
+def test_periodic_branch_dataset_and_its_bifurcation_table():
+    """study.periodic_branch on the same case: every orbit converges, the verdict turns from
+    stable to unstable once, and the table has that one period doubling, inside the grid step."""
+    from conftest import ENGINE
+
+    from rotorstudy.study import periodic_branch
+
+    springs = {f"cage{i}": {"kx": k, "ky": k} for i, k in zip(range(1, 7), [5e7, 1.5e7, 1.5e7, 1e7, 5e7, 1.5e7])}
+    doc = dict(engine=str(ENGINE), speed_ratio=1.5, supports=dict(variant="linear", springs=springs),
+               rub=dict(enabled=True, k_c=2e8), unbalance=[dict(node=5, value=1e-5), dict(node=14, value=2e-5)],
+               record_nodes=[5, 14])
+    ds, rows = periodic_branch(doc, [24300.0, 24600.0, 24900.0, 25200.0], "branch")
+    assert ds["converged"].values.tolist() == [1, 1, 1, 1]
+    assert ds["stable"].values.tolist() == [1, 1, 0, 0]
+    assert [r["type"] for r in rows] == ["period-doubling"]
+    assert 24600.0 <= rows[0]["rpm"] <= 24900.0 and rows[0]["rpm_high"] - rows[0]["rpm_low"] <= 10.0
+    assert ds["peak_to_peak"].attrs["units"] == "m" and np.all(ds["peak_to_peak"].values > 0)
+    assert ds["multiplier_modulus"].sel(rpm=25200.0).max() > 1.0

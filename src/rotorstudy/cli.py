@@ -155,6 +155,41 @@ def _cmd_orbit(args) -> int:
     return 0 if orbit.converged else 1
 
 
+def _cmd_branch(args) -> int:
+    import numpy as np
+
+    from .io import write_csv, write_netcdf
+    from .solver.case import load_case
+    from .study import periodic_branch
+
+    check_output(args.output, [args.case], ".nc")
+    case = load_case(args.case)
+    doc = load_yaml_file(args.case)
+    doc["engine"] = case.engine_path
+    n = int(round((args.rpm_stop - args.rpm_start) / args.rpm_step)) + 1
+    if not 1 <= n <= 2000:
+        raise OutputError(f"--rpm-start/--rpm-stop/--rpm-step: {n} speeds; allowed: 1 to 2000")
+    rpms = args.rpm_start + args.rpm_step * np.arange(n)
+    ds, rows = periodic_branch(doc, rpms, case.name, locate_tol=args.locate_tol)
+    write_netcdf(ds, args.output)
+    table = Path(args.output).with_name(Path(args.output).stem + "_bifurcations.csv")
+    fields = ["rpm", "rpm_low", "rpm_high", "type", "largest_multiplier_low", "largest_multiplier_high",
+              "multipliers_high"]
+    write_csv(table, rows, fields, [f"stability changes of the periodic orbits of {case.name} (rpm of rotor1), "
+                                    f"located to {args.locate_tol:g} rpm; rotorstudy.solver.shooting"])
+    for r in rows:
+        print(f"{r['type']} at {r['rpm']:.0f} rpm (between {r['rpm_low']:.0f} and {r['rpm_high']:.0f}; "
+              f"|mu|max {r['largest_multiplier_low']:.3f} -> {r['largest_multiplier_high']:.3f})")
+    print(f"{int(ds['converged'].sum())} of {n} orbits converged; wrote {args.output} and {table}")
+    return 0
+
+
+def load_yaml_file(path):
+    from .yamlio import load_yaml
+
+    return load_yaml(Path(path).read_bytes())
+
+
 def _cmd_plot(args) -> int:
     import xarray as xr
 
@@ -221,6 +256,14 @@ def build_parser() -> argparse.ArgumentParser:
     o.add_argument("--tol", type=float, default=1e-8, help="residual |Phi_T(x) - x| / scale to stop at")
     o.add_argument("-k", type=int, default=6, help="how many multipliers")
     o.set_defaults(func=_cmd_orbit)
+    br = sub.add_parser("branch", help="periodic orbits along speed by shooting, their stability and bifurcations")
+    br.add_argument("case")
+    br.add_argument("--rpm-start", type=float, required=True)
+    br.add_argument("--rpm-stop", type=float, required=True)
+    br.add_argument("--rpm-step", type=float, required=True)
+    br.add_argument("--locate-tol", type=float, default=10.0, help="rpm to which a bifurcation is located")
+    br.add_argument("-o", "--output", required=True, help="netCDF file; the bifurcations go beside it as CSV")
+    br.set_defaults(func=_cmd_branch)
     pl.add_argument("result")
     pl.add_argument("-o", "--output", default=None, help="folder for the PNGs (default: beside the result)")
     pl.add_argument("--nodes", type=int, nargs="*")

@@ -535,6 +535,71 @@ def sweep_chunk(case_doc: dict, rpms, first_max_transient: float, name: str,
     return ds
 
 
+def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: float = 10.0, k: int = 6):
+    """The periodic orbits of a case along speed by shooting (:mod:`rotorstudy.solver.shooting`),
+    with their stability and every stability change between grid speeds located to
+    ``locate_tol`` rpm and typed.
+
+    Starts from the settled time integration at ``rpms[0]`` (its section: where it ended) and
+    continues orbit to orbit. Returns ``(dataset, changes)``: the dataset has per speed the
+    shooting's convergence and residual, the multipliers' moduli and arguments, the verdict and
+    the orbit's peak-to-peak at the recorded nodes; ``changes`` one dict per located change.
+    """
+    from .solver.shooting import continue_orbits, engine_shooter, engine_orbit_at, stability, stability_changes
+    from .solver.simulate import State, advance
+
+    case = case_from_dict(dict(case_doc, name=name), name)
+    engine = load_engine(case.engine_path, overrides=case.engine_overrides())
+    system = build_system(case, float(rpms[0]), engine=engine)
+    rec, state = run_operating_point(system)
+    angles = state.angles.copy()
+    shoot = engine_shooter(case, angles, k=k, engine=engine)
+    points = continue_orbits(shoot, rpms, np.concatenate([state.q, state.v]))
+    changes = stability_changes(points, engine_orbit_at(case, angles, k=k, engine=engine), locate_tol)
+    nodes = list(case.record_nodes)
+    dofs = [(nd, d) for nd in nodes for d in ("x", "y")]
+    pp = np.full((len(rpms), len(nodes), 2), np.nan)
+    like = None
+    for i, pt in enumerate(points):
+        if not pt.converged:
+            continue
+        like = build_system(case, pt.parameter, engine=engine, like=like)
+        n = like.n
+        st = State(0.0, pt.x[:n].copy(), pt.x[n:].copy(), like.acceleration(pt.x[:n], pt.x[n:], angles), angles.copy())
+        steps = int(round(float(like.forcing_period()) * like.steps_per_revolution))
+        q, _, _, _ = advance(like, st, steps, dofs)
+        pp[i] = np.ptp(q, axis=0).reshape(len(nodes), 2)
+    mu = np.array([pt.multipliers for pt in points])
+    verdict = [stability(pt.multipliers) if pt.converged else "not converged" for pt in points]
+    ds = xr.Dataset(coords={
+        "rpm": ("rpm", np.asarray(rpms, float), {"units": "rpm", "long_name": "rotor1 (reference spool) speed"}),
+        "node": ("node", np.array(nodes)), "direction": ("direction", np.array(["x", "y"])),
+        "multiplier": ("multiplier", np.arange(k), {"long_name": "rank by modulus"}),
+    })
+    ds["converged"] = ("rpm", np.array([pt.converged for pt in points], dtype=np.int8),
+                       {"long_name": "shooting converged"})
+    ds["residual"] = ("rpm", np.array([pt.residual for pt in points]),
+                      {"units": "1", "long_name": "max |Phi_T(x) - x| / scale at the end of shooting"})
+    ds["flow_evaluations"] = ("rpm", np.array([pt.flow_evaluations for pt in points]),
+                              {"units": "1", "long_name": "integrations over one forcing period"})
+    ds["multiplier_modulus"] = (("rpm", "multiplier"), np.abs(mu), {"units": "1", "long_name": "|Floquet multiplier|"})
+    ds["multiplier_argument"] = (("rpm", "multiplier"), np.angle(mu), {"units": "rad", "long_name": "arg of the multiplier"})
+    ds["stable"] = ("rpm", np.array([v == "stable" for v in verdict], dtype=np.int8),
+                    {"long_name": "all multipliers inside the unit circle (by 1e-3)"})
+    ds["peak_to_peak"] = (("rpm", "node", "direction"), pp, {"units": "m", "long_name": "peak-to-peak over the orbit"})
+    ds.attrs.update({"study": name, "rotorstudy_version": __version__, "code_revision": code_revision(),
+                     "case_yaml": case.source_text.replace(case.engine_path, project_path(case.engine_path)),
+                     "forcing_period_revolutions": float(system.forcing_period() or float("nan")),
+                     "method": "shooting (Newton-GMRES) on the forcing-period map of the full state from the "
+                               "settled time integration at the first speed; natural-parameter continuation",
+                     "units": "SI; rpm for speeds"})
+    rows = [dict(rpm=c["parameter"], rpm_low=c["interval"][0], rpm_high=c["interval"][1], type=c["type"],
+                 largest_multiplier_low=float(np.abs(c["multipliers_low"]).max()),
+                 largest_multiplier_high=float(np.abs(c["multipliers_high"]).max()),
+                 multipliers_high=" ".join(f"{m:.4g}" for m in c["multipliers_high"])) for c in changes]
+    return ds, rows
+
+
 def gather(paths_by_branch: dict) -> xr.Dataset:
     """Concatenate chunk datasets along speed (sorted) and the branches (run-up, run-down)."""
     per_branch = []

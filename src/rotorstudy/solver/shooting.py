@@ -227,21 +227,75 @@ def locate_stability_change(orbit_at, lo, hi, tol, x_lo=None):
 def engine_orbit_at(case, angles, tol=1e-8, k=6, engine=None):
     """``orbit_at(rpm, x_guess) -> (x, multipliers)`` for :func:`locate_stability_change`: the
     engine's periodic orbit at ``rpm`` through the section where the spools are at ``angles``."""
+    shoot = engine_shooter(case, angles, tol=tol, k=k, engine=engine)
+
+    def orbit_at(rpm, x_guess):
+        orbit, mu = shoot(rpm, x_guess)
+        if not orbit.converged:
+            raise ValueError(f"{case.name} at {rpm:g} rpm: shooting did not converge (residual {orbit.residual:.3g})")
+        return orbit.x, mu
+
+    return orbit_at
+
+
+@dataclass
+class BranchPoint:
+    """One orbit of a branch: the parameter, the orbit (``None`` where shooting failed), its
+    multipliers of largest modulus and the shooting's residual and cost."""
+
+    parameter: float
+    x: np.ndarray | None
+    multipliers: np.ndarray
+    converged: bool
+    residual: float
+    flow_evaluations: int
+
+
+def continue_orbits(shoot, parameters, x0) -> list:
+    """Natural-parameter continuation: the orbit at each parameter in turn, each shot from the
+    last converged one (``x0`` for the first). ``shoot(p, guess) -> (PeriodicOrbit, multipliers)``.
+
+    A fold, where the branch turns back, is where this stops converging; pseudo-arclength
+    continuation, which would pass it, is not built yet.
+    """
+    out, guess = [], np.asarray(x0, float)
+    for p in parameters:
+        orbit, mu = shoot(float(p), guess)
+        out.append(BranchPoint(float(p), orbit.x if orbit.converged else None, mu, orbit.converged,
+                               orbit.residual, orbit.flow_evaluations))
+        if orbit.converged:
+            guess = orbit.x
+    return out
+
+
+def stability_changes(points, orbit_at, tol) -> list:
+    """Every stability change between consecutive converged points of a branch, located by
+    :func:`locate_stability_change` to ``tol`` (dicts as it returns)."""
+    found = []
+    ok = [pt for pt in points if pt.converged]
+    for a, b in zip(ok, ok[1:]):
+        if (np.abs(a.multipliers).max() - 1.0) * (np.abs(b.multipliers).max() - 1.0) < 0:
+            found.append(locate_stability_change(orbit_at, a.parameter, b.parameter, tol, x_lo=a.x))
+    return found
+
+
+def engine_shooter(case, angles, tol=1e-8, k=6, engine=None):
+    """``shoot(rpm, guess) -> (PeriodicOrbit, multipliers)`` of the engine through the section
+    where the spools are at ``angles`` (multipliers NaN where shooting failed)."""
     from .system import build_system
 
     cache = {}
 
-    def orbit_at(rpm, x_guess):
+    def shoot(rpm, guess):
         system = build_system(case, float(rpm), engine=engine, like=cache.get("system"))
         cache["system"] = system
         flow, _ = engine_flow(system, angles)
-        scale = engine_scale(system, x_guess)
-        orbit = periodic_orbit(flow, x_guess, scale, tol=tol)
-        if not orbit.converged:
-            raise ValueError(f"{system.describe()}: shooting did not converge (residual {orbit.residual:.3g})")
-        return orbit.x, floquet_multipliers(flow, orbit.x, scale, k=k)
+        scale = engine_scale(system, guess)
+        orbit = periodic_orbit(flow, guess, scale, tol=tol)
+        mu = floquet_multipliers(flow, orbit.x, scale, k=k) if orbit.converged else np.full(k, np.nan + 0j)
+        return orbit, mu
 
-    return orbit_at
+    return shoot
 
 
 def engine_scale(system, x) -> np.ndarray:
@@ -252,5 +306,6 @@ def engine_scale(system, x) -> np.ndarray:
     return np.concatenate([np.full(n, d), np.full(n, d * system.reference_omega)])
 
 
-__all__ = ["PeriodicOrbit", "periodic_orbit", "floquet_multipliers", "stability", "bifurcation_type",
-           "locate_stability_change", "engine_flow", "engine_orbit_at", "engine_scale", "newton_update"]
+__all__ = ["PeriodicOrbit", "BranchPoint", "periodic_orbit", "floquet_multipliers", "stability", "bifurcation_type",
+           "locate_stability_change", "continue_orbits", "stability_changes", "engine_flow", "engine_shooter",
+           "engine_orbit_at", "engine_scale", "newton_update"]
