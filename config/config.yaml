@@ -162,3 +162,11 @@ sfd:
     b: {key: mu, values: [3.8e-3, 7.6e-3, 1.14e-2], fixed: {clearance: 1.0e-4, length: 0.015, radius: 0.04}}
     c: {key: length, values: [0.010, 0.015, 0.020], fixed: {clearance: 1.0e-4, mu: 1.14e-2, radius: 0.04}}
     d: {key: radius, values: [0.040, 0.045, 0.050], fixed: {clearance: 1.0e-4, mu: 1.14e-2, length: 0.020}}
+
+# Periodic orbits by shooting along speed: `snakemake -j2 branches` (not in the default target).
+# Shooting converges on the linear-support cases; on the nonlinear supports with 1 um clearance
+# the full state is not periodic (README, "Periodic orbits"), so those studies are not listed.
+orbits:
+  studies: [linrub_kc_high, linrub_kc_low]
+  rpm_step: 600.0
+  locate_tol_rpm: 10.0

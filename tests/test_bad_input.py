@@ -286,6 +286,8 @@ CONFIG_CASES = [
     (lambda c: c["studies"]["norub_g1_c10um"].__setitem__("figures", {"fig10a": {"node": 5, "spool": "rotor1"}}),
      r"figure fig10a|fig10a: drawn by two studies"),
     (lambda c: c.pop("engine"), r"'engine' is a required property"),
+    (_edit(("orbits", "studies"), ["norub_g9"]), r"orbits\.studies\[0\]: unknown study 'norub_g9'"),
+    (_edit(("orbits", "rpm_step"), 200.0), r"orbits\.rpm_step: 200.0 is not a whole multiple"),
 ]
 
 

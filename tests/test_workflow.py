@@ -189,3 +189,19 @@ def test_example_engine_and_study(tmp_path):
     ds = xr.load_dataset(res / "sweeps" / "rub.nc")
     assert list(ds["node"].values) == [4, 1]
     assert float(ds["rpm"].values[-1]) == 12000.0
+
+
+def test_periodic_branches_target(tiny_run):
+    """`snakemake -j2 branches` (not part of the default target) shoots the periodic orbits of
+    the `orbits` studies from the gathered sweeps: a branch dataset, a bifurcation table and a
+    figure, and no sweep is recomputed."""
+    proc = smk("-j2", "branches", "--configfile", str(TINY), "--directory", str(tiny_run))
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert "sweep_chunk" not in proc.stdout + proc.stderr
+    res = tiny_run / "results"
+    ds = xr.load_dataset(res / "orbits" / "linrub.nc")
+    assert list(ds["rpm"].values) == [20000.0, 23000.0, 26000.0]
+    assert ds["converged"].values.tolist() == [1, 1, 1]
+    assert ds["multiplier_modulus"].attrs["units"] == "1"
+    assert "orbits converged" in (res / "tables" / "bifurcations_linrub.csv").read_text()
+    assert (res / "figures" / "orbits_linrub.png").stat().st_size > 0

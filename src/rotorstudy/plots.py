@@ -214,6 +214,49 @@ def waterfall_figure(ds, node: int, study: str, description: str, branch: str | 
     return fig
 
 
+def periodic_branch_figure(branch, sweep, node: int, spool: str, study: str, bifurcations: list):
+    """The periodic orbits found by shooting over the sweep they explain: peak-to-peak y of the
+    node on the orbit (solid where stable, dashed where unstable) beside the sweep's recorded
+    peak-to-peak (dots), and the largest Floquet multiplier's modulus with the located
+    stability changes marked by their type."""
+    plt = _plt()
+    fig, (ax, axm) = plt.subplots(2, 1, figsize=(9.5, 6.4), sharex=True, gridspec_kw={"height_ratios": [3, 2]})
+    per = float(sweep[f"rpm_{spool}"].isel(branch=0).values[0] / sweep["rpm"].values[0])
+    b_speed = branch["rpm"].values * per
+    pp = branch["peak_to_peak"].sel(node=node, direction="y").values * 1e6
+    stable = branch["stable"].values.astype(bool) & branch["converged"].values.astype(bool)
+    unstable = ~branch["stable"].values.astype(bool) & branch["converged"].values.astype(bool)
+    for b in sweep["branch"].values:
+        ax.plot(sweep[f"rpm_{spool}"].sel(branch=b).values,
+                sweep["peak_to_peak"].sel(branch=b, node=node, direction="y").values * 1e6, ".", color="0.6", ms=3,
+                label="sweep (time integration)" if b == sweep["branch"].values[0] else None)
+    ax.plot(b_speed, np.where(stable | np.roll(stable, 1) & unstable, pp, np.nan), "-", color="tab:blue", lw=1.4,
+            label="periodic orbit, stable")
+    ax.plot(b_speed, np.where(unstable | np.roll(unstable, 1) & stable, pp, np.nan), "--", color="tab:red", lw=1.4,
+            label="periodic orbit, unstable")
+    ax.set_ylabel(f"node {node} y peak-to-peak (um)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    mod = branch["multiplier_modulus"].max("multiplier").values
+    axm.plot(b_speed, mod, "o-", ms=2.5, lw=0.8, color="k")
+    axm.axhline(1.0, color="0.5", lw=0.8)
+    colours = {"period-doubling": "tab:red", "fold": "tab:green", "Neimark-Sacker": "tab:purple"}
+    seen = set()
+    for c in bifurcations:
+        col = colours.get(c["type"], "k")
+        axm.axvline(float(c["rpm"]) * per, color=col, lw=0.9, ls=":", label=None if c["type"] in seen else c["type"])
+        seen.add(c["type"])
+    axm.set_ylabel("largest |Floquet multiplier|")
+    axm.set_xlabel(f"{spool} speed (rpm)")
+    axm.grid(alpha=0.3)
+    if seen:
+        axm.legend(fontsize=7)
+    ax.set_title(f"{study}: periodic orbits by shooting over the forcing period ({len(bifurcations)} stability "
+                 "changes located)", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
 def sfd_step_figure(runs: dict, sfd: dict, step: str, node: int, target: str, rpm: float, why: str = ""):
     """Steady response of a node for the variants of one SFD step and without oil film
     (``why``: where the evaluation speed ``rpm`` of rotor1 comes from)."""

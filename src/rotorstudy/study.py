@@ -103,6 +103,16 @@ def validate_config(config: dict, schema_path, filename: str = "config/config.ya
             problems.append(f"{where}.rpm_stop: {sw['rpm_stop']!r} is not on the grid rpm_start + k rpm_step "
                             f"({sw['rpm_start']!r} + k {sw['rpm_step']!r}); allowed: e.g. "
                             f"{sw['rpm_start'] + np.floor(span) * sw['rpm_step']:g}")
+    for i, study in enumerate((config.get("orbits") or {}).get("studies", [])):
+        if study not in config["studies"]:
+            problems.append(f"orbits.studies[{i}]: unknown study {study!r}; allowed: {', '.join(config['studies'])}")
+        elif not config["studies"][study]["figures"]:
+            problems.append(f"orbits.studies[{i}]: study {study!r} draws no figure (its first figure's node is used)")
+        else:
+            ratio = float(config["orbits"]["rpm_step"]) / float(sweep_settings(config, study)["rpm_step"])
+            if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+                problems.append(f"orbits.rpm_step: {config['orbits']['rpm_step']!r} is not a whole multiple of "
+                                f"study {study!r}'s rpm_step ({sweep_settings(config, study)['rpm_step']!r})")
     figures = [f for st in config["studies"].values() for f in st["figures"]]
     for f in sorted({f for f in figures if figures.count(f) > 1}):
         problems.append(f"studies.*.figures.{f}: drawn by two studies; allowed: one study per figure")

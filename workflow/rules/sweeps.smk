@@ -133,3 +133,35 @@ for _map, _spec in (config.get("maps") or {}).items():
             f"{RES}/benchmarks/snakemake/map/{_map}.tsv"
         script:
             "../scripts/parameter_map.py"
+
+
+# periodic orbits by shooting along speed (config `orbits`): not in the default target, run by
+# `snakemake -j2 branches`; where shooting converges (linear supports) the branch and its
+# bifurcations explain the sweep's period-2 bands
+rule periodic_branch:
+    input:
+        sweep=f"{RES}/sweeps/{{study}}.nc",
+        engine=ENGINE,
+        code=code("periodic_branch"),
+    output:
+        branch=f"{RES}/orbits/{{study}}.nc",
+        table=f"{RES}/tables/bifurcations_{{study}}.csv",
+        figure=report(f"{RES}/figures/orbits_{{study}}.png", caption="../report/orbits.rst", category="Periodic orbits"),
+    params:
+        case=lambda wc: case_dict(config, STUDIES[wc.study], ROOT),
+        rpms=lambda wc: [float(r) for r in orbit_speeds(wc.study)],
+        locate_tol=lambda wc: float(config["orbits"].get("locate_tol_rpm", 10.0)),
+        node=lambda wc: next(iter(STUDIES[wc.study]["figures"].values()))["node"],
+        spool=lambda wc: next(iter(STUDIES[wc.study]["figures"].values()))["spool"],
+    log:
+        f"{RES}/logs/periodic_branch/{{study}}.log",
+    benchmark:
+        f"{RES}/benchmarks/snakemake/periodic_branch/{{study}}.tsv"
+    script:
+        "../scripts/periodic_branch.py"
+
+
+rule branches:
+    input:
+        [f"{RES}/{kind}" for study in ORBIT_STUDIES
+         for kind in (f"orbits/{study}.nc", f"tables/bifurcations_{study}.csv", f"figures/orbits_{study}.png")],

@@ -102,6 +102,17 @@ properties:
         sweep: {$ref: "#/$defs/sweep_override"}
         node: {type: integer, minimum: 1}
         spool: {type: string}
+  orbits:
+    description: >
+      periodic orbits by shooting along the speed grid of these studies (`snakemake -j2 branches`),
+      every rpm_step rpm (a multiple of the study's step), stability changes located to locate_tol_rpm
+    type: object
+    additionalProperties: false
+    required: [studies, rpm_step]
+    properties:
+      studies: {type: array, items: {type: string}, minItems: 1}
+      rpm_step: {$ref: "#/$defs/positive"}
+      locate_tol_rpm: {type: number, exclusiveMinimum: 0, maximum: 10000}
   vc:
     type: object
     additionalProperties: false
