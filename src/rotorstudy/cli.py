@@ -69,8 +69,9 @@ def _cmd_table3(args) -> int:
     return 0
 
 
-class OutputError(ValueError):
-    """An output path that cannot or must not be written."""
+class CommandLineError(ValueError):
+    """A command-line argument that cannot be used (an output that must not be written, a
+    speed range out of bounds)."""
 
 
 def check_output(path, inputs=(), suffix=None) -> Path:
@@ -80,17 +81,17 @@ def check_output(path, inputs=(), suffix=None) -> Path:
 
     out = Path(path)
     if out.is_dir():
-        raise OutputError(f"-o {path}: is a folder; allowed: a file path")
+        raise CommandLineError(f"-o {path}: is a folder; allowed: a file path")
     if suffix and out.suffix != suffix:
-        raise OutputError(f"-o {path}: allowed: a file name ending in {suffix}")
+        raise CommandLineError(f"-o {path}: allowed: a file name ending in {suffix}")
     for given in inputs:
         if Path(given).exists() and out.exists() and out.resolve() == Path(given).resolve():
-            raise OutputError(f"-o {path}: is the input file {given}; allowed: a new path")
+            raise CommandLineError(f"-o {path}: is the input file {given}; allowed: a new path")
     parent = out.parent
     while not parent.exists():
         parent = parent.parent
     if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
-        raise OutputError(f"-o {path}: cannot write into {parent}; allowed: a path in a writable folder")
+        raise CommandLineError(f"-o {path}: cannot write into {parent}; allowed: a path in a writable folder")
     return out
 
 
@@ -158,36 +159,28 @@ def _cmd_orbit(args) -> int:
 def _cmd_branch(args) -> int:
     import numpy as np
 
-    from .io import write_csv, write_netcdf
+    from .io import write_netcdf
     from .solver.case import load_case
-    from .study import periodic_branch
+    from .study import periodic_branch, write_bifurcation_table
+    from .yamlio import load_yaml
 
     check_output(args.output, [args.case], ".nc")
     case = load_case(args.case)
-    doc = load_yaml_file(args.case)
+    doc = load_yaml(case.source_text)  # the case as read; its engine path, resolved, next
     doc["engine"] = case.engine_path
     n = int(round((args.rpm_stop - args.rpm_start) / args.rpm_step)) + 1
     if not 1 <= n <= 2000:
-        raise OutputError(f"--rpm-start/--rpm-stop/--rpm-step: {n} speeds; allowed: 1 to 2000")
+        raise CommandLineError(f"--rpm-start/--rpm-stop/--rpm-step: {n} speeds; allowed: 1 to 2000")
     rpms = args.rpm_start + args.rpm_step * np.arange(n)
     ds, rows = periodic_branch(doc, rpms, case.name, locate_tol=args.locate_tol)
     write_netcdf(ds, args.output)
     table = Path(args.output).with_name(Path(args.output).stem + "_bifurcations.csv")
-    fields = ["rpm", "rpm_low", "rpm_high", "type", "largest_multiplier_low", "largest_multiplier_high",
-              "multipliers_high"]
-    write_csv(table, rows, fields, [f"stability changes of the periodic orbits of {case.name} (rpm of rotor1), "
-                                    f"located to {args.locate_tol:g} rpm; rotorstudy.solver.shooting"])
+    write_bifurcation_table(table, rows, ds, case.name, args.locate_tol)
     for r in rows:
         print(f"{r['type']} at {r['rpm']:.0f} rpm (between {r['rpm_low']:.0f} and {r['rpm_high']:.0f}; "
               f"|mu|max {r['largest_multiplier_low']:.3f} -> {r['largest_multiplier_high']:.3f})")
     print(f"{int(ds['converged'].sum())} of {n} orbits converged; wrote {args.output} and {table}")
     return 0
-
-
-def load_yaml_file(path):
-    from .yamlio import load_yaml
-
-    return load_yaml(Path(path).read_bytes())
 
 
 def _cmd_plot(args) -> int:
@@ -279,7 +272,7 @@ def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except (EngineError, CaseError, SimulationError, ForceInputError, OutputError) as exc:
+    except (EngineError, CaseError, SimulationError, ForceInputError, CommandLineError) as exc:
         print(f"rotorstudy: error: {exc}", file=sys.stderr)
         return 2
     except OSError as exc:  # a file that cannot be read or written, named by the system's message

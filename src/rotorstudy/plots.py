@@ -170,11 +170,10 @@ def response_figure(ds, study: str, description: str):
     nodes = [int(n) for n in ds["node"].values]
     fig, axes = plt.subplots(len(nodes), 1, figsize=(9.5, 2.6 * len(nodes) + 0.8), sharex=True, squeeze=False)
     ref = [v for v in ds.data_vars if v.startswith("rpm_")]
-    speed_name = "rpm"
+    speed = ds["rpm"].values
     for ax, node in zip(axes[:, 0], nodes):
         for b in ds["branch"].values:
             style = "--" if str(b) == "down" else "-"
-            speed = ds[speed_name].values
             for d, col in (("x", "tab:blue"), ("y", "tab:red")):
                 pp = ds["peak_to_peak"].sel(branch=b, node=node, direction=d).values * 1e6
                 ax.plot(speed, pp, style, color=col, lw=1.0, label=f"{d}" + (" (run-down)" if style == "--" else ""))

@@ -54,7 +54,7 @@ def validate_config(config: dict, schema_path, filename: str = "config/config.ya
     the directory the config's ``engine`` path is relative to), every SFD, spring, node and
     spool that a case or figure names.
     """
-    from .solver.case import CASE_SCHEMA, CaseError, reference_problems
+    from .solver.case import CASE_SCHEMA
 
     for source in (sources if sources is not None else [filename]):
         path = Path(source)
@@ -81,12 +81,11 @@ def validate_config(config: dict, schema_path, filename: str = "config/config.ya
         g = block.get("group")
         if g is not None and g not in groups:
             problems.append(f"{where}.group: unknown support group {g!r}; allowed: {', '.join(groups)}")
-    for study in all_studies(config):
+    for study, block in all_studies(config).items():
         sw = sweep_settings(config, study)
         if not all(np.isfinite(float(sw[k])) for k in ("rpm_start", "rpm_stop", "rpm_step")):
             continue  # reported above
-        own = all_studies(config)[study].get("sweep", {})
-        if not own:
+        if not block.get("sweep"):
             where = "sweep"
         elif study in config["studies"]:
             where = f"studies.{study}.sweep"
@@ -117,23 +116,26 @@ def validate_config(config: dict, schema_path, filename: str = "config/config.ya
     for f in sorted({f for f in figures if figures.count(f) > 1}):
         problems.append(f"studies.*.figures.{f}: drawn by two studies; allowed: one study per figure")
     if not problems and root is not None:
-        problems += _engine_reference_problems(config, Path(root), CaseError, reference_problems)
+        problems += _engine_reference_problems(config, Path(root))
     raise_problems(filename, list(dict.fromkeys(problems)), ConfigError)
 
 
-def _engine_reference_problems(config, root, CaseError, reference_problems) -> list:
-    """What the config's cases and figures name that the engine does not have."""
+def _config_key_of(config: dict, study: str) -> str:
+    """Where a study of :func:`all_studies` is written in the config: ``studies.<name>``, or the
+    map variant that a ``<map>__<variant>__<i>`` study expands from."""
+    if study in config["studies"]:
+        return f"studies.{study}"
+    m, v, i = study.split("__")
+    return f"maps.{m}.variants.{v} (parameter value {i})"
+
+
+def _engine_reference_problems(config, root) -> list:
+    """What the config's cases, figures, maps and targets name that the engine does not have."""
     from .engine.model import EngineError
-    from .solver.case import case_from_dict
+    from .solver.case import CaseError, case_from_dict, reference_problems
 
     problems, engines = [], {}
-    def where_of(study):
-        if study in config["studies"]:
-            return f"studies.{study}"
-        m, v, i = study.split("__")
-        return f"maps.{m}.variants.{v} (parameter value {i})"
-
-    blocks = [(where_of(k), v) for k, v in all_studies(config).items()]
+    blocks = [(_config_key_of(config, k), v) for k, v in all_studies(config).items()]
     blocks += [(k, config[k]) for k in ("vc", "sfd") if k in config]
     for where, block in blocks:
         try:
@@ -141,36 +143,34 @@ def _engine_reference_problems(config, root, CaseError, reference_problems) -> l
             key = json.dumps(case.engine_overrides(), sort_keys=True)
             if key not in engines:
                 engines[key] = load_engine(case.engine_path, overrides=case.engine_overrides())
-            engine = engines[key]
         except (CaseError, EngineError) as exc:
             problems.append(f"{where}: {exc}")
             continue
-        problems += [f"{where} (defaults + group + case): {line}" for line in reference_problems(case, engine)]
-        nodes = (engine.node_z, "a node of the engine")
-        spools = (engine.spools, f"one of {', '.join(engine.spools)}")
-        for fig, f in (block.get("figures", {}) if where.startswith("studies.") else {}).items():
-            for key, value, (known, allowed) in (("node", f["node"], nodes), ("spool", f["spool"], spools)):
-                if value not in known:
-                    problems.append(f"{where}.figures.{fig}.{key}: {value!r} is not in the engine; allowed: {allowed}")
+        problems += [f"{where} (defaults + group + case): {line}" for line in reference_problems(case, engines[key])]
     engine = next(iter(engines.values()), None)
     if engine is None:
         return problems
+
+    def named(where, node=None, spool=None):
+        """A node or spool that a figure, map or target names, against the engine."""
+        if node is not None and node not in engine.node_z:
+            problems.append(f"{where}{'' if spool is None else '.node'}: {node!r} is not in the engine; "
+                            "allowed: a node of the engine")
+        if spool is not None and spool not in engine.spools:
+            problems.append(f"{where}.{'spool' if node is not None else 'rotor'}: {spool!r} is not a spool; "
+                            f"allowed: {', '.join(engine.spools)}")
+
+    for study, spec in config["studies"].items():
+        for fig, f in spec["figures"].items():
+            named(f"studies.{study}.figures.{fig}", f["node"], f["spool"])
     for m, spec in (config.get("maps") or {}).items():
-        if spec["node"] not in engine.node_z:
-            problems.append(f"maps.{m}.node: {spec['node']!r} is not in the engine; allowed: a node of the engine")
-        if spec["spool"] not in engine.spools:
-            problems.append(f"maps.{m}.spool: {spec['spool']!r} is not a spool; allowed: {', '.join(engine.spools)}")
+        named(f"maps.{m}", spec["node"], spec["spool"])
     for fig, f in config.get("vc", {"figures": {}})["figures"].items():
         for i, n in enumerate(f["nodes"]):
-            if n not in engine.node_z:
-                problems.append(f"vc.figures.{fig}.nodes[{i}]: {n!r} is not in the engine; allowed: a node of the engine")
-        if f["rotor"] not in engine.spools:
-            problems.append(f"vc.figures.{fig}.rotor: {f['rotor']!r} is not a spool; allowed: {', '.join(engine.spools)}")
+            named(f"vc.figures.{fig}.nodes[{i}]", node=n)
+        named(f"vc.figures.{fig}", spool=f["rotor"])
     for t, spec in config.get("sfd", {"targets": {}})["targets"].items():
-        if spec["node"] not in engine.node_z:
-            problems.append(f"sfd.targets.{t}.node: {spec['node']!r} is not in the engine; allowed: a node of the engine")
-        if spec["spool"] not in engine.spools:
-            problems.append(f"sfd.targets.{t}.spool: {spec['spool']!r} is not a spool; allowed: {', '.join(engine.spools)}")
+        named(f"sfd.targets.{t}", spec["node"], spec["spool"])
     return problems
 
 
@@ -555,13 +555,13 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
     shooting's convergence and residual, the multipliers' moduli and arguments, the verdict and
     the orbit's peak-to-peak at the recorded nodes; ``changes`` one dict per located change.
     """
-    from .solver.shooting import continue_orbits, engine_shooter, engine_orbit_at, stability, stability_changes
-    from .solver.simulate import State, advance
+    from .solver.shooting import (continue_orbits, engine_orbit_at, engine_shooter, orbit_record, stability,
+                                  stability_changes)
 
     case = case_from_dict(dict(case_doc, name=name), name)
     engine = load_engine(case.engine_path, overrides=case.engine_overrides())
     system = build_system(case, float(rpms[0]), engine=engine)
-    rec, state = run_operating_point(system)
+    _, state = run_operating_point(system)
     angles = state.angles.copy()
     shoot = engine_shooter(case, angles, k=k, engine=engine)
     points = continue_orbits(shoot, rpms, np.concatenate([state.q, state.v]))
@@ -574,11 +574,7 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
         if not pt.converged:
             continue
         like = build_system(case, pt.parameter, engine=engine, like=like)
-        n = like.n
-        st = State(0.0, pt.x[:n].copy(), pt.x[n:].copy(), like.acceleration(pt.x[:n], pt.x[n:], angles), angles.copy())
-        steps = int(round(float(like.forcing_period()) * like.steps_per_revolution))
-        q, _, _, _ = advance(like, st, steps, dofs)
-        pp[i] = np.ptp(q, axis=0).reshape(len(nodes), 2)
+        pp[i] = np.ptp(orbit_record(like, angles, pt.x, dofs), axis=0).reshape(len(nodes), 2)
     mu = np.array([pt.multipliers for pt in points])
     verdict = [stability(pt.multipliers) if pt.converged else "not converged" for pt in points]
     ds = xr.Dataset(coords={
@@ -608,6 +604,21 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
                  largest_multiplier_high=float(np.abs(c["multipliers_high"]).max()),
                  multipliers_high=" ".join(f"{m:.4g}" for m in c["multipliers_high"])) for c in changes]
     return ds, rows
+
+
+BIFURCATION_FIELDS = ["rpm", "rpm_low", "rpm_high", "type", "largest_multiplier_low", "largest_multiplier_high",
+                      "multipliers_high"]
+
+
+def write_bifurcation_table(path, rows: list, branch: xr.Dataset, study: str, locate_tol: float) -> None:
+    """The stability changes of :func:`periodic_branch` as CSV, under a header that says how
+    they were found and how many of the branch's orbits converged."""
+    rpm = branch["rpm"].values
+    grid = f" between grid speeds {abs(rpm[1] - rpm[0]):g} rpm apart" if len(rpm) > 1 else ""
+    write_csv(path, rows, BIFURCATION_FIELDS,
+              [f"stability changes of the periodic orbits of {study} (rpm of the reference spool), located to "
+               f"{locate_tol:g} rpm{grid}; rotorstudy.solver.shooting (Newton-GMRES shooting, Floquet multipliers)",
+               f"{int(branch['converged'].sum())} of {len(rpm)} orbits converged"])
 
 
 def gather(paths_by_branch: dict) -> xr.Dataset:

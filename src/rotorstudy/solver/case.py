@@ -53,6 +53,11 @@ INTEGRATION_DEFAULTS = {
 
 _POSITIVE = {"type": "number", "exclusiveMinimum": 0}
 
+#: the most steps per reference revolution a case may ask for, directly or through max_time_step
+MAX_STEPS_PER_REVOLUTION = 65536
+#: the longest record, reference revolutions, directly or as record_forcing_periods forcing periods
+MAX_RECORD_REVOLUTIONS = 2000
+
 CASE_SCHEMA = {
     "type": "object",
     "additionalProperties": False,
@@ -115,14 +120,14 @@ CASE_SCHEMA = {
             "type": "object",
             "additionalProperties": False,
             "properties": {
-                "steps_per_revolution": {"type": "integer", "minimum": 8, "maximum": 65536},
+                "steps_per_revolution": {"type": "integer", "minimum": 8, "maximum": MAX_STEPS_PER_REVOLUTION},
                 "rho_inf": {"type": "number", "minimum": 0, "maximum": 1},
                 "max_time_step": _POSITIVE,
                 "settle_tolerance": {"type": "number", "exclusiveMinimum": 0, "maximum": 1},
                 "settle_window_revolutions": {"type": "number", "exclusiveMinimum": 0, "maximum": 1000},
                 "min_transient_revolutions": {"type": "number", "minimum": 0, "maximum": 20000},
                 "max_transient_revolutions": {"type": "number", "minimum": 0, "maximum": 20000},
-                "record_revolutions": {"type": "number", "exclusiveMinimum": 0, "maximum": 2000},
+                "record_revolutions": {"type": "number", "exclusiveMinimum": 0, "maximum": MAX_RECORD_REVOLUTIONS},
                 "record_forcing_periods": {"type": "integer", "minimum": 2, "maximum": 64},
                 "max_forcing_period_revolutions": {"type": "number", "exclusiveMinimum": 0, "maximum": 1000},
                 "newton_tol": {"type": "number", "exclusiveMinimum": 0, "maximum": 1.0e-3},

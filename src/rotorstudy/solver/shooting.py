@@ -152,6 +152,29 @@ def stability(multipliers, margin=1e-3) -> str:
     return "stable" if m < 1.0 - margin else ("unstable" if m > 1.0 + margin else "marginal")
 
 
+def forcing_period_steps(system) -> int:
+    """Time steps of one forcing period of ``system`` (ValueError if it has none, or if it is
+    not a whole number of steps)."""
+    t_f = system.forcing_period()
+    if t_f is None:
+        raise ValueError(f"{system.describe()}: the forcing has no common period; a periodic orbit does not exist")
+    steps = float(t_f) * system.steps_per_revolution
+    if abs(steps - round(steps)) > 1e-9:
+        raise ValueError(f"{system.describe()}: a forcing period of {t_f} revolutions is not a whole number of "
+                         f"steps at {system.steps_per_revolution} per revolution")
+    return int(round(steps))
+
+
+def _section_state(system, x, angles):
+    """The integrator's state at a section: ``x = (q, v)``, the spools at ``angles``, and the
+    acceleration of the equation of motion there."""
+    from .simulate import State
+
+    n = system.n
+    q, v = x[:n].copy(), x[n:].copy()
+    return State(0.0, q, v, system.acceleration(q, v, angles), np.asarray(angles, float).copy())
+
+
 def engine_flow(system, angles, newton_tol=1e-13):
     """The flow map of ``system`` over its forcing period from a section where the spools are
     at ``angles`` (rad): ``x = (q, v) -> (q, v)`` one forcing period later, integrated with the
@@ -160,23 +183,14 @@ def engine_flow(system, angles, newton_tol=1e-13):
     Returns ``(flow, steps)``; the Newton tolerance of the link solve is tightened to
     ``newton_tol`` (m) inside ``flow`` so that its differences are not the solver's noise.
     """
-    from .simulate import State, advance
+    from .simulate import advance
 
-    t_f = system.forcing_period()
-    if t_f is None:
-        raise ValueError(f"{system.describe()}: the forcing has no common period; a periodic orbit does not exist")
-    steps = float(t_f) * system.steps_per_revolution
-    if abs(steps - round(steps)) > 1e-9:
-        raise ValueError(f"{system.describe()}: a forcing period of {t_f} revolutions is not a whole number of "
-                         f"steps at {system.steps_per_revolution} per revolution")
-    steps = int(round(steps))
-    n = system.n
+    steps = forcing_period_steps(system)
     angles = np.asarray(angles, float).copy()
     integ = system.case.integration
 
     def flow(x):
-        q, v = x[:n].copy(), x[n:].copy()
-        st = State(0.0, q, v, system.acceleration(q, v, angles), angles.copy())
+        st = _section_state(system, x, angles)
         saved = integ["newton_tol"]
         integ["newton_tol"] = min(saved, newton_tol)
         try:
@@ -186,6 +200,16 @@ def engine_flow(system, angles, newton_tol=1e-13):
         return np.concatenate([st.q, st.v])
 
     return flow, steps
+
+
+def orbit_record(system, angles, x, dofs) -> np.ndarray:
+    """The displacements ``dofs`` (``(node, direction)`` pairs) at every step of one forcing
+    period of the orbit through ``x`` at the section where the spools are at ``angles``:
+    shape (steps, len(dofs))."""
+    from .simulate import advance
+
+    q, _, _, _ = advance(system, _section_state(system, x, angles), forcing_period_steps(system), dofs)
+    return q
 
 
 def bifurcation_type(multipliers) -> str:
@@ -308,4 +332,4 @@ def engine_scale(system, x) -> np.ndarray:
 
 __all__ = ["PeriodicOrbit", "BranchPoint", "periodic_orbit", "floquet_multipliers", "stability", "bifurcation_type",
            "locate_stability_change", "continue_orbits", "stability_changes", "engine_flow", "engine_shooter",
-           "engine_orbit_at", "engine_scale", "newton_update"]
+           "engine_orbit_at", "engine_scale", "forcing_period_steps", "orbit_record", "newton_update"]

@@ -38,7 +38,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .generalized_alpha import BOUND_EXCEEDED, NEWTON_FAILED, NONFINITE, OK, SFD_CONTACT, generalized_alpha_run
-from .case import CaseError
+from .case import MAX_RECORD_REVOLUTIONS, CaseError
 from .system import SimulationError, System, static_equilibrium
 
 
@@ -190,10 +190,6 @@ def record_lengths(system: System) -> tuple:
                                 (int(integ["record_forcing_periods"]) * t_f) if np.isfinite(t_f) else 0.0)
                             / unit - 1e-9)
     return float(window), float(record)
-
-
-#: the longest record, reference revolutions (the schema's bound on record_revolutions)
-MAX_RECORD_REVOLUTIONS = 2000
 
 
 def settling_plan(system: System, max_transient_revolutions=None, decay_time=None) -> _Plan:

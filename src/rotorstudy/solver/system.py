@@ -17,7 +17,7 @@ from ..engine.kinematics import RPM, common_period, spool_speeds
 from ..engine.model import Engine, load_engine
 from ..forces.links import BEARING, N_PARAMS, RUB, SFD, direction_table, link_forces_at, link_row, share_phases
 from ..yamlio import raise_problems
-from .case import Case, CaseError, reference_problems
+from .case import MAX_STEPS_PER_REVOLUTION, Case, CaseError, reference_problems
 from .generalized_alpha import block_inverse, block_order, column_ranges, effective_matrix, history_operator
 
 
@@ -276,9 +276,6 @@ def _speed_independent_parts(case: Case, engine: Engine):
     return assembly, links, B
 
 
-#: the most steps per reference revolution a case may ask for (the schema's bound on
-#: integration.steps_per_revolution, and what max_time_step may raise it to)
-MAX_STEPS_PER_REVOLUTION = 65536
 #: the highest reference speed a system is built for, rpm (a typo guard: 2.5 times the fastest
 #: small gas turbines)
 MAX_RPM = 500000.0
