@@ -89,3 +89,18 @@ def test_parameter_map_rows_find_divergence_and_backward_whirl():
     assert rows[0]["diverged"] == 2 and rows[0]["first_diverged_rpm"] == 6600.0
     assert rows[0]["backward_whirl"] == 1 and rows[0]["first_backward_rpm"] == 6450.0
     assert rows[1]["diverged"] == 0 and np.isnan(rows[1]["first_diverged_rpm"])
+
+
+def test_order_spectrum_puts_a_sinusoid_at_its_order_with_its_amplitude():
+    """A record of whole revolutions: a sinusoid of amplitude a at order 2.5 of a 150 Hz spool
+    shows a peak of height a at 2.5 (a bin), and orders stop at the maximum asked for."""
+    from rotorstudy.study import order_spectrum
+
+    f_ref, revs, spr = 150.0, 40, 64
+    t = np.arange(revs * spr) / (spr * f_ref)
+    y = np.column_stack([3e-6 * np.cos(2 * np.pi * 2.5 * f_ref * t + 0.4), 1e-6 * np.sin(2 * np.pi * f_ref * t)])
+    orders, amp = order_spectrum(t, y, f_ref, max_order=6.0)
+    assert orders[-1] <= 6.0 + 1e-9 and np.allclose(np.diff(orders), 1.0 / revs)
+    k = int(np.argmax(amp[:, 0]))
+    assert orders[k] == pytest.approx(2.5) and amp[k, 0] == pytest.approx(3e-6, rel=1e-6)
+    assert orders[int(np.argmax(amp[:, 1]))] == pytest.approx(1.0) and amp[:, 1].max() == pytest.approx(1e-6, rel=1e-6)
