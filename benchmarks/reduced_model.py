@@ -27,7 +27,8 @@ sys.path.insert(0, str(ROOT / "src"))
 
 from rotorstudy import __version__  # noqa: E402
 from rotorstudy.analysis.regimes import REGIMES  # noqa: E402
-from rotorstudy.study import all_studies, case_dict, sweep_chunk  # noqa: E402
+from rotorstudy.study.config import all_studies, case_dict  # noqa: E402
+from rotorstudy.study.sweep import sweep_chunk  # noqa: E402
 from rotorstudy.yamlio import load_yaml  # noqa: E402
 
 sys.path.insert(0, str(ROOT / "benchmarks"))

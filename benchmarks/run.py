@@ -58,8 +58,9 @@ def step_cost(rpm, rub, n_steps=5000, linear=False, reduction=None):
     s = build_system(case, rpm)
     st = start_state(s)
     advance(s, st, 2000)  # past the start transient and the compilation
-    med, _ = median_time(lambda: advance(s, st, n_steps))
-    return 1e6 * med / n_steps, s
+    runs = []
+    med, _ = median_time(lambda: runs.append(advance(s, st, n_steps)))
+    return 1e6 * med / n_steps, s, runs[-1].work
 
 
 def force_cost(system, n=200000):
@@ -104,7 +105,7 @@ def force_cost(system, n=200000):
 
 def chunk_cost(repeat=3, reduction=None):
     """Median wall time of one sweep chunk, its speeds, and the integrator steps it takes."""
-    from rotorstudy.study import sweep_chunk
+    from rotorstudy.study.sweep import sweep_chunk
 
     doc = dict(BASE, supports=dict(BASE["supports"], springs=GROUP2), rub=dict(enabled=True), reduction=reduction)
     rpms = list(6300.0 + 150.0 * np.arange(16) + 150.0 * 16 * 4)  # the fifth chunk of a sweep
@@ -295,8 +296,8 @@ def main():
                                     ("top speed 42300 rpm + rub", 42300.0, True, False),
                                     ("linear supports 20100 rpm + rub", 20100.0, True, True)]:
         for reduction in (None, REDUCTION):
-            us, system = step_cost(rpm, rub, linear=linear, reduction=reduction)
-            per_step = {k: v / system.run_stats["steps"] for k, v in system.run_stats.items() if k != "steps"}
+            us, system, work = step_cost(rpm, rub, linear=linear, reduction=reduction)
+            per_step = {k: v / work["steps"] for k, v in work.items() if k != "steps"}
             key = label if reduction is None else f"{label}, reduced {reduction['max_frequency']:g} Hz"
             steps[key] = dict(rpm=rpm, rub=rub, linear_supports=linear, reduction=reduction, us_per_step=us,
                               links=len(system.links.names), dofs=system.n, per_step=per_step,

@@ -15,7 +15,7 @@ import yaml
 from rotorstudy.engine import EngineError
 from rotorstudy.engine.model import build_engine, load_engine
 from rotorstudy.solver import CaseError, build_system, case_from_dict, load_case
-from rotorstudy.study import ConfigError, validate_config
+from rotorstudy.study.config import ConfigError, validate_config
 from rotorstudy.yamlio import load_yaml
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -188,7 +188,8 @@ def test_linearised_critical_speed_matches_a_nonlinear_run_up(engine_path):
     5 % (measured +4.4 %: at the resonance the rolling contacts carry more than the static load,
     and stiffen)."""
     from rotorstudy.calibration import critical_speeds, critical_targets
-    from rotorstudy.study import resonance_peak, sweep_chunk
+    from rotorstudy.analysis.resonance import resonance_peak
+    from rotorstudy.study.sweep import sweep_chunk
 
     doc = _doc(engine_path)
     targets, case_keys, rpm_range = critical_targets(doc["calibration"])

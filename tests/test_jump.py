@@ -17,7 +17,7 @@ from scipy.integrate import IntegrationWarning, quad
 from scipy.optimize import brentq
 
 from rotorstudy.analysis.regimes import REGIMES, VERDICTS
-from rotorstudy.study import final_state, sweep_chunk
+from rotorstudy.study.sweep import final_state, sweep_chunk
 
 # the rig (SI): film, rotor half mass (per bearing), ring, housing, bearing / cage / mount
 # stiffness and damping, unbalance per side
@@ -242,7 +242,7 @@ def test_an_sfd_case_reaches_its_speed_on_the_run_up_branch(rig):
     """Where two responses coexist (8400 rpm, inside the band), an SFD case run as the SFD study
     runs it (a run-up through six steps below, from the static equilibrium) ends on the upper
     branch, and its static start on the lower one: the table gets both, labelled."""
-    from rotorstudy.study import sfd_case, vibration_amplitude
+    from rotorstudy.study.sfd import sfd_case, vibration_amplitude
 
     ramp = [8400.0 - 600.0 * k for k in range(6, 0, -1)]
     ds = sfd_case(_case(rig), 8400.0, ramp, "jump/sfd")

@@ -24,41 +24,75 @@ def test_numba_cache_is_keyed_on_every_kernel_source_file(tmp_path):
     assert os.environ["NUMBA_CACHE_DIR"].endswith(rotorstudy._source_hash())
 
 
-LEAVES = {"plots", "comparison", "linear", "calibration", "cli", "modal_energy"}  # as workflow/rules/common.smk
+def _leaf_modules():
+    """``LEAF_MODULES`` of workflow/rules/common.smk (dotted names under rotorstudy -> files)."""
+    import ast
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "workflow" / "rules" / "common.smk").read_text()
+    return ast.literal_eval(re.search(r"^LEAF_MODULES = (\{.*?\})$", text, re.S | re.M).group(1))
 
 
-def _rotorstudy_imports(path):
-    """Top-level rotorstudy modules a file imports (``rotorstudy.x`` or relative ``.x``)."""
+LEAVES = set(_leaf_modules())
+
+
+def _rotorstudy_imports(path, pkg=None):
+    """The rotorstudy modules a file imports, as dotted names under ``rotorstudy`` (``plots``,
+    ``study.sfd``); relative imports are resolved against the file's place in ``pkg``."""
     import ast
 
+    here = [] if pkg is None else list(path.relative_to(pkg).parent.parts)
     mods = set()
     for node in ast.walk(ast.parse(path.read_text())):
         if isinstance(node, ast.ImportFrom):
             name = node.module or ""
-            if node.level == 1 or name.startswith("rotorstudy"):
-                parts = name.split(".")[1:] if name.startswith("rotorstudy") else name.split(".")
-                if parts and parts[0]:
-                    mods.add(parts[0])
-                else:  # from . import x / from rotorstudy import x
-                    mods.update(a.name for a in node.names)
+            if name.startswith("rotorstudy"):
+                base = name.split(".")[1:]
+            elif node.level:
+                base = here[:len(here) - (node.level - 1)] + (name.split(".") if name else [])
+            else:
+                continue
+            if base:
+                mods.add(".".join(base))
+            mods.update(".".join(base + [a.name]) for a in node.names)  # from .study import sfd
         elif isinstance(node, ast.Import):
-            mods.update(a.name.split(".")[1] for a in node.names if a.name.startswith("rotorstudy."))
+            mods.update(a.name.split(".", 1)[1] for a in node.names if a.name.startswith("rotorstudy."))
     return mods
 
 
+def _imports_leaf(mods) -> set:
+    return {leaf for leaf in LEAVES for m in mods if m == leaf or m.startswith(leaf + ".")}
+
+
 def test_core_modules_import_no_leaf_module():
-    # the workflow's code dependencies assume it: a rule reruns on a leaf module (plots, ...)
-    # only if its script imports it, so no module that every rule depends on may import one
+    # the workflow's code dependencies assume it: a rule reruns on a leaf module (plots, the SFD
+    # study, ...) only if its script imports it, so no module that every rule depends on may import one
     from pathlib import Path
 
     import rotorstudy
 
     pkg = Path(rotorstudy.__file__).parent
+    leaf_files = {f for files in _leaf_modules().values() for f in files}
     for path in pkg.rglob("*.py"):
-        top = path.relative_to(pkg).parts[0].removesuffix(".py")
-        if top in LEAVES:
+        if path.relative_to(pkg).as_posix() in leaf_files:
             continue
-        assert not _rotorstudy_imports(path) & LEAVES, f"{path} imports a leaf module"
+        assert not _imports_leaf(_rotorstudy_imports(path, pkg)), f"{path} imports a leaf module"
+
+
+def test_leaf_modules_list_the_leaves_they_import():
+    # a leaf that imports another leaf must list its files, or editing the second would not rerun
+    # the first's rules
+    from pathlib import Path
+
+    import rotorstudy
+
+    pkg = Path(rotorstudy.__file__).parent
+    leaves = _leaf_modules()
+    for leaf, files in leaves.items():
+        path = pkg / (leaf.replace(".", "/") + ".py")
+        for other in _imports_leaf(_rotorstudy_imports(path, pkg)) - {leaf}:
+            assert set(leaves[other]) <= set(files), f"{leaf} imports {other} but does not list its files"
 
 
 def test_workflow_scripts_name_their_leaf_modules_as_the_rules_read_them():
@@ -68,8 +102,8 @@ def test_workflow_scripts_name_their_leaf_modules_as_the_rules_read_them():
 
     scripts = Path(__file__).resolve().parents[1] / "workflow" / "scripts"
     for path in scripts.glob("*.py"):
-        used = _rotorstudy_imports(path) & LEAVES
-        found = {m for m in LEAVES if re.search(rf"\brotorstudy\.{m}\b", path.read_text())}
+        used = _imports_leaf(_rotorstudy_imports(path))
+        found = {m for m in LEAVES if re.search(rf"\brotorstudy\.{re.escape(m)}\b", path.read_text())}
         assert used <= found, f"{path.name} imports {used - found} in a form the rules do not see"
 
 

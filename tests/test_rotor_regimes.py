@@ -4,8 +4,8 @@ import pytest
 
 from rotorstudy.analysis.regimes import REGIMES
 from rotorstudy.solver import build_system, case_from_dict, run_operating_point
-from rotorstudy.study import largest_lyapunov
-from rotorstudy.study import REGIME_DEFAULTS, classifier_section, regime_indicators, section_samples
+from rotorstudy.study.sweep import largest_lyapunov
+from rotorstudy.study.sweep import REGIME_DEFAULTS, classifier_section, regime_indicators, section_samples
 
 from conftest import ENGINE
 

@@ -154,7 +154,7 @@ def test_periodic_branch_dataset_and_its_bifurcation_table():
     stable to unstable once, and the table has that one period doubling, inside the grid step."""
     from conftest import ENGINE
 
-    from rotorstudy.study import periodic_branch
+    from rotorstudy.study.branches import periodic_branch
 
     springs = {f"cage{i}": {"kx": k, "ky": k} for i, k in zip(range(1, 7), [5e7, 1.5e7, 1.5e7, 1e7, 5e7, 1.5e7])}
     doc = dict(engine=str(ENGINE), speed_ratio=1.5, supports=dict(variant="linear", springs=springs),
@@ -168,7 +168,7 @@ def test_periodic_branch_dataset_and_its_bifurcation_table():
     assert ds["peak_to_peak"].attrs["units"] == "m" and np.all(ds["peak_to_peak"].values > 0)
     assert ds["multiplier_modulus"].sel(rpm=25200.0).max() > 1.0
     # the orbit at the sweeps' Poincare section is the settled sweep's point there (period 1)
-    from rotorstudy.study import REGIME_DEFAULTS, sweep_chunk
+    from rotorstudy.study.sweep import REGIME_DEFAULTS, sweep_chunk
 
     sweep = sweep_chunk(doc, [24300.0], 1200.0, "sweep", classification=REGIME_DEFAULTS)
     assert sweep["settled"].values[0] == 1
@@ -188,7 +188,8 @@ def test_a_quasi_periodic_speed_has_a_complex_pair_outside_the_unit_circle(reduc
     from conftest import ENGINE
 
     from rotorstudy.analysis.regimes import REGIMES
-    from rotorstudy.study import REGIME_DEFAULTS, periodic_branch, sweep_chunk
+    from rotorstudy.study.branches import periodic_branch
+    from rotorstudy.study.sweep import REGIME_DEFAULTS, sweep_chunk
 
     springs = {f"cage{i}": {"kx": k, "ky": k} for i, k in zip(range(1, 7), [5e7, 1.5e7, 1.5e7, 1e7, 5e7, 1.5e7])}
     doc = dict(engine=str(ENGINE), speed_ratio=1.5, supports=dict(variant="linear", springs=springs),

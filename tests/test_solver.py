@@ -425,3 +425,33 @@ def test_run_reports_progress_to_a_pipe(tmp_path):
     lines = proc.stdout.splitlines()
     assert any(l.startswith("case 'rig' at 6000 rpm: static equilibrium, then integrating") for l in lines)
     assert any("time step" in l and "steps per revolution" in l for l in lines)
+
+
+def test_integration_options_are_typed_checked_once_and_shared_unchanged(tmp_path):
+    """The case's integration block becomes a frozen, typed IntegrationOptions; a tightened
+    Newton tolerance for one call (advance(newton_tol=...)) leaves the shared case as it was,
+    and advance returns its work instead of writing it on the system."""
+    import dataclasses
+
+    from rotorstudy.io import WORK_COUNTS as DATASET_WORK_COUNTS
+    from rotorstudy.solver.case import CaseError, IntegrationOptions
+    from rotorstudy.solver.simulate import WORK_COUNTS
+
+    opts = IntegrationOptions.from_mapping({"steps_per_revolution": 128, "max_transient_revolutions": 50})
+    assert isinstance(opts.steps_per_revolution, int) and isinstance(opts.max_transient_revolutions, float)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        opts.newton_tol = 1.0
+    assert dataclasses.replace(opts, newton_max=5).newton_max == 5 and opts.newton_max == 30
+    with pytest.raises(CaseError, match="integration.newton_max"):
+        IntegrationOptions(newton_max=2.5)
+    with pytest.raises(TypeError):
+        IntegrationOptions.from_mapping({"newton_tolerance": 1e-9})
+    assert tuple(WORK_COUNTS) == tuple(DATASET_WORK_COUNTS)
+
+    s, _ = free_vibration_system(tmp_path, damped=True, rho_inf=0.5, steps=64)
+    before = s.case.integration
+    st = start_state(s)
+    run = advance(s, st, 50, newton_tol=1e-14)
+    assert s.case.integration is before and s.case.integration.newton_tol == 1e-10
+    assert run.work["steps"] == 50 and set(run.work) == set(WORK_COUNTS)
+    assert not hasattr(s, "run_stats")

@@ -10,7 +10,7 @@ import pytest
 from rotorstudy.engine.kinematics import common_period, rational_order
 from rotorstudy.solver import build_system, case_from_dict, restart_state, run_operating_point, start_state
 from rotorstudy.solver.linearised import decay_time, linearised_links, unbalance_response
-from rotorstudy.study import classifier_section, regime_indicators, REGIME_DEFAULTS, section_samples, sweep_chunk
+from rotorstudy.study.sweep import classifier_section, regime_indicators, REGIME_DEFAULTS, section_samples, sweep_chunk
 from rotorstudy.comparison import regime_class
 from rotorstudy.analysis.regimes import REGIMES
 

@@ -5,8 +5,10 @@ import pytest
 import xarray as xr
 
 from rotorstudy.comparison import parameter_map_rows, steady_state_rows
-from rotorstudy.study import (all_studies, chunk_speeds, map_studies, resonance_peak, sfd_agreement, speed_grid,
-                              sweep_chunk, whirl_direction)
+from rotorstudy.analysis.resonance import resonance_peak
+from rotorstudy.study.config import all_studies, chunk_speeds, map_studies, speed_grid
+from rotorstudy.study.sfd import sfd_agreement
+from rotorstudy.study.sweep import sweep_chunk, whirl_direction
 
 from test_steady_state import DATA
 
@@ -96,7 +98,7 @@ def test_parameter_map_rows_find_divergence_and_backward_whirl():
 def test_order_spectrum_puts_a_sinusoid_at_its_order_with_its_amplitude():
     """A record of whole revolutions: a sinusoid of amplitude a at order 2.5 of a 150 Hz spool
     shows a peak of height a at 2.5 (a bin), and orders stop at the maximum asked for."""
-    from rotorstudy.study import order_spectrum
+    from rotorstudy.study.sweep import order_spectrum
 
     f_ref, revs, spr = 150.0, 40, 64
     t = np.arange(revs * spr) / (spr * f_ref)
@@ -114,7 +116,7 @@ def test_operating_point_is_the_settled_run_with_its_provenance():
     case, engine and model, and the caller's attributes; the given name is the case's."""
     from pathlib import Path
 
-    from rotorstudy.study import operating_point
+    from rotorstudy.study.sweep import operating_point
 
     rig = Path(__file__).parent / "data" / "single_rotor.yaml"
     doc = dict(engine=str(rig), supports=dict(variant="linear"), unbalance=[dict(node=3, value=1e-5)],
@@ -150,3 +152,38 @@ def test_the_peak_of_a_run_up_that_drops_off_its_branch_is_the_last_speed_before
     speeds = np.arange(11000.0, 13001.0, 250.0)
     amplitude = np.array([10.0, 13.0, 17.0, 23.0, 31.0, 42.0, 59.0, 13.0, 11.0])
     assert resonance_peak(speeds, amplitude) == 12500.0
+
+
+def test_a_sweep_dataset_is_what_its_declarations_say():
+    """Every variable of a sweep chunk is declared once (rotorstudy.io.SWEEP_VARIABLES and its
+    two families) with the dimensions, units and meaning it is written with, and every declared
+    variable is written; the readers' names (figures, tables, calibration) are declared."""
+    import re
+    from pathlib import Path
+
+    from rotorstudy.io import SWEEP_VARIABLES, poincare_variable, spool_rpm_variable
+
+    doc = dict(engine=str(DATA / "single_rotor.yaml"), unbalance=[dict(node=3, value=1e-5)], record_nodes=[3],
+               integration=dict(steps_per_revolution=64))
+    ds = sweep_chunk(doc, [3000.0, 3100.0], 200.0, "small")
+    for name, var in ds.data_vars.items():
+        if name in SWEEP_VARIABLES:
+            decl = SWEEP_VARIABLES[name]
+        elif name.startswith("poincare_"):
+            decl = poincare_variable(name[len("poincare_"):])
+        else:
+            assert name.startswith("rpm_"), name
+            decl = spool_rpm_variable(name[len("rpm_"):])
+        assert var.dims == decl.dims, name
+        assert var.attrs.get("units") == decl.units, name
+        assert var.attrs["long_name"] == decl.long_name.format(n_max=2), (name, var.attrs["long_name"])
+    assert set(SWEEP_VARIABLES) <= set(ds.data_vars)
+    # what the modules that read sweeps index them by is declared (or a coordinate)
+    src = Path(__file__).resolve().parents[1] / "src" / "rotorstudy"
+    coords = {"rpm", "node", "direction", "order", "branch", "frequency", "time"}
+    for module in ("plots.py", "comparison.py", "calibration.py", "study/sfd.py"):
+        for name in re.findall(r'(?:sweep|sel|ds|chunk|first|fine|none|case)\["(\w+)"\]', (src / module).read_text()):
+            if name in coords or name.startswith(("poincare_", "rpm_", "static_")):
+                continue
+            assert name in SWEEP_VARIABLES or name in {"displacement", "velocity", "spectrum", "own_order_amplitude",
+                                                       "peak_to_peak"}, (module, name)

@@ -89,6 +89,32 @@ def test_a_finished_study_moved_whole_has_nothing_to_do(tiny_run, tmp_path):
     assert "Nothing to be done" in proc.stdout + proc.stderr, (proc.stdout + proc.stderr)[-3000:]
 
 
+@pytest.mark.parametrize("module, reruns, keeps", [
+    ("study/sfd.py", ["sfd_resonance", "sfd_cases", "sfd_table"], ["sweep_chunk", "periodic_branch"]),
+    ("study/branches.py", [], ["sweep_chunk", "sfd_cases", "sfd_table"]),  # its rule is not in the default target
+    ("study/sweep.py", ["sweep_chunk", "sfd_cases"], []),
+])
+def test_an_edit_of_a_study_module_reruns_what_it_can_change(tiny_run, tmp_path, module, reruns, keeps):
+    """A study module edited in a copy of the finished project: the dry run plans the rules
+    whose scripts import it and no others (the SFD study and the periodic branches are leaves)."""
+    import shutil
+
+    copy = tmp_path / "project"
+    shutil.copytree(tiny_run.parent, copy, symlinks=True)
+    edited = copy / "src" / "rotorstudy" / module
+    edited.write_text(edited.read_text() + "\n# edited\n")
+    proc = tiny(copy / "run", "-n")
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out[-3000:]
+    import re
+
+    planned = set(re.findall(r"^rule (\w+):", out, re.M))
+    for rule in reruns:
+        assert any(p == rule or p.startswith(rule + "_") for p in planned), (rule, sorted(planned))
+    for rule in keeps:
+        assert not any(p == rule or p.startswith(rule + "_") for p in planned), (rule, sorted(planned))
+
+
 def test_rerunning_one_chunk_plans_exactly_that_job(tiny_run):
     """The README's command for one chunk: --force on its file plans one job, and a chunk that
     does not exist is refused."""
@@ -261,3 +287,19 @@ def test_periodic_branches_target(tiny_run):
     assert by_fig[("fig14a", "Neimark-Sacker")]["verdict"] == "outside the speeds where the branch converged"
     assert by_fig[("fig10a", "period-doubling")]["verdict"] == "no periodic branch computed for this study"
     assert {r["figure"] for r in routes} == {"fig10a", "fig11a", "fig14a", "fig16a"}
+
+
+def test_the_dag_builds_without_numba(tmp_path):
+    """Building the paper study's DAG reads the config and the engine, never the integrator: a
+    ``numba`` that refuses to be imported is put first on the path of a dry run."""
+    import os
+
+    fake = tmp_path / "fake" / "numba"
+    fake.mkdir(parents=True)
+    (fake / "__init__.py").write_text("raise ImportError('numba imported while building the DAG')\n")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(fake.parent), str(ROOT / "src")]))
+    proc = subprocess.run([*SNAKEMAKE, "-s", str(ROOT / "Snakefile"), "-n", "--quiet", "rules", "--directory",
+                           str(tmp_path / "run"), "--configfile", str(ROOT / "config" / "config.yaml")],
+                          cwd=ROOT, capture_output=True, text=True, env=env)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert "sweep_chunk" in proc.stdout + proc.stderr

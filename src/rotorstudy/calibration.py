@@ -215,7 +215,8 @@ def sweep_first_peak(ds, node: int, spool: str) -> tuple:
     hardening branch's fold; the peak is then the last speed before the drop)."""
     from .io import spool_speed_per_rpm
     from .solver.linearised import first_peak
-    from .study import JUMP_FRACTION, order_amplitude
+    from .analysis.resonance import JUMP_FRACTION
+    from .io import order_amplitude
 
     sel = ds.isel(branch=0)
     speeds = sel[f"rpm_{spool}"].values

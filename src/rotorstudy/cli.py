@@ -103,7 +103,7 @@ def check_output(path, inputs=(), suffix=None) -> Path:
 def _cmd_run(args) -> int:
     from .io import write_netcdf
     from .solver import load_case
-    from .study import operating_point
+    from .study.sweep import operating_point
 
     check_output(args.output, [args.case], ".nc")
     case = load_case(args.case)
@@ -111,7 +111,7 @@ def _cmd_run(args) -> int:
 
     if not kernels_compiled():
         print("compiling the integrator and force kernels for this version (once; about a minute)...", flush=True)
-    tol = float(case.integration["settle_tolerance"])
+    tol = float(case.integration.settle_tolerance)
 
     tty = sys.stdout.isatty()
     last = [time.monotonic()]
@@ -127,7 +127,7 @@ def _cmd_run(args) -> int:
             print(f"  {text}", flush=True)
 
     print(f"case {case.name!r} at {args.speed:g} rpm: static equilibrium, then integrating until the motion has a "
-          f"verdict (at most {float(case.integration['max_transient_revolutions']):g} revolutions)", flush=True)
+          f"verdict (at most {float(case.integration.max_transient_revolutions):g} revolutions)", flush=True)
     ds, system, record = operating_point(case, args.speed, progress=bar)
     if sys.stdout.isatty():
         print()
@@ -175,7 +175,7 @@ def _cmd_branch(args) -> int:
 
     from .io import write_netcdf
     from .solver.case import load_case
-    from .study import periodic_branch, write_bifurcation_table
+    from .study.branches import periodic_branch, write_bifurcation_table
     from .yamlio import load_yaml
 
     check_output(args.output, [args.case], ".nc")

@@ -5,13 +5,14 @@ import datetime as _dt
 import json
 import os
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
 from . import __version__
-from .analysis.regimes import VERDICTS
+from .analysis.regimes import REGIMES, VERDICTS
 from .analysis.signals import amplitude_spectrum, peak_to_peak, poincare_section
 
 
@@ -68,7 +69,7 @@ def case_provenance(case, engine, extra: dict | None = None) -> dict:
         "engine_file": project_path(engine.path),
         "engine_sha256": engine.sha256,
         "integrator": "generalized-alpha (Chung-Hulbert), Newton on link coordinates",
-        "integration": json.dumps(case.integration, sort_keys=True),
+        "integration": json.dumps(case.integration.as_dict(), sort_keys=True),
         "model": model,
         "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "conventions": "SI units; x, y lateral, y up (gravity along -y); spin about +z",
@@ -149,8 +150,115 @@ def unsettled(ds: xr.Dataset) -> np.ndarray:
     return loose & ~ds["diverged"].values.astype(bool)
 
 
+
+
+@dataclass(frozen=True)
+class Variable:
+    """A variable of the datasets rotorstudy writes, declared once: its dimensions, units
+    (None: a flag without units), meaning (a template: ``{n_max}`` and the like are filled in
+    by :func:`sweep_variable`) and, for coded variables, the meaning of each code."""
+
+    dims: tuple
+    units: str | None
+    long_name: str
+    flags: tuple = ()
+
+    def attrs(self, dtype=np.int32, **fields) -> dict:
+        out = {} if self.units is None else {"units": self.units}
+        out["long_name"] = self.long_name.format(**fields)
+        if self.flags:
+            out.update(flag_values=np.arange(len(self.flags), dtype=dtype), flag_meanings=" ".join(self.flags))
+        return out
+
+
+_PER_NODE = ("rpm", "node", "direction")
+
+#: the variables of a sweep chunk (:func:`rotorstudy.study.sweep.sweep_chunk`) and of a gathered
+#: sweep (which adds the ``branch`` dimension in front), besides the families ``poincare_<label>``
+#: (:func:`poincare_variable`) and ``rpm_<spool>`` (:func:`spool_rpm_variable`)
+SWEEP_VARIABLES = {
+    "peak_to_peak": Variable(_PER_NODE, "m", "steady peak-to-peak displacement"),
+    "mean": Variable(_PER_NODE, "m", "steady mean displacement"),
+    "poincare_period": Variable(("rpm", "node"), "1", "period of the response in forcing periods (0: none up to {n_max})"),
+    "poincare_spread": Variable(("rpm", "node"), "1", "max |p[k+n] - p[k]| / peak-to-peak over samples n forcing "
+                                                      "periods apart"),
+    "incommensurate_peaks": Variable(("rpm", "node"), "1", "spectral peaks (y) not at multiples of f0/d, d <= 8 (-1: "
+                                                           "record too short to tell)"),
+    "zero_one_K": Variable(("rpm", "node"), "1", "0-1 test for chaos K (y, a few samples per revolution)"),
+    "regime_code": Variable(("rpm", "node"), "1", "motion regime", tuple(REGIMES)),
+    "spectrum": Variable(("rpm", "order", "node"), "m", "amplitude spectrum of y over the record (Hann window, mean "
+                                                        "removed)"),
+    "whirl_direction": Variable(("rpm", "node"), "1", "sense of whirl about the mean position: +1 forward (with the "
+                                                      "spin), -1 backward"),
+    "final_q": Variable(("state_dof",), "m", "model coordinates at the end of the chunk"),
+    "final_v": Variable(("state_dof",), "m/s", "their velocities"),
+    "final_a": Variable(("state_dof",), "m/s2", "their accelerations"),
+    "final_angles": Variable(("spool",), "rad", "spool angles"),
+    "settled": Variable(("rpm",), "1", "the motion repeats over the lag to the settle tolerance (verdict settled)"),
+    "verdict": Variable(("rpm",), "1", "steady-state verdict: " + ", ".join(f"{i} {v}" for i, v in enumerate(VERDICTS)),
+                        tuple(VERDICTS)),
+    "transient_revolutions": Variable(("rpm",), "1", "revolutions of rotor1 integrated at this speed before the record"),
+    "settle_residual": Variable(("rpm",), "1", "last steady-state test: orbit residual max |q(t) - q(t - lag)| / "
+                                               "peak-to-peak"),
+    "settle_statistics_residual": Variable(("rpm",), "1", "last steady-state test: largest change of the window "
+                                                          "max/min/mean / peak-to-peak"),
+    "decay_time": Variable(("rpm",), "s", "decay time of the least-damped mode of the linearised engine at this speed"),
+    "lag_revolutions": Variable(("rpm",), "1", "revolutions between the two windows the steady-state test compared"),
+    "time_step": Variable(("rpm",), "s", "integration time step used (steps_per_revolution, capped at max_time_step)"),
+    "diverged": Variable(("rpm",), None, "the integration diverged at this speed (see attrs divergence_messages)"),
+    "newton_per_step": Variable(("rpm",), "1", "Newton iterations per time step"),
+    "steps": Variable(("rpm",), "1", "integrator time steps at this speed (transient and record)"),
+    "newton_updates": Variable(("rpm",), "1", "Newton updates (solves with the Newton matrix) at this speed"),
+    "link_evaluations": Variable(("rpm",), "1", "evaluations of all link forces at this speed"),
+    "factorizations": Variable(("rpm",), "1", "LU factorizations of the Newton matrix at this speed"),
+    "sfd_eps_peak": Variable(("rpm",), "1", "largest SFD eccentricity ratio"),
+}
+
+#: the work counters of a run (:attr:`rotorstudy.solver.simulate.Record.work`), one variable each
+WORK_COUNTS = ("steps", "newton_updates", "link_evaluations", "factorizations")
+
+#: the steady-state test's values per speed (:class:`rotorstudy.solver.simulate.Settling`)
+SETTLING_VARIABLES = ("settled", "verdict", "transient_revolutions", "settle_residual", "settle_statistics_residual",
+                      "decay_time", "lag_revolutions", "time_step")
+
 #: the variables of a sweep chunk that carry its final state to the next chunk (not gathered)
 FINAL_STATE_VARS = ("final_q", "final_v", "final_a", "final_angles")
+
+_SECTION_NAMES = {"common": "common period of the spools", "forcing": "forcing period"}
+
+
+def poincare_variable(label: str) -> Variable:
+    """``poincare_<label>``: the sweep's Poincare section once per common period, per forcing
+    period or per revolution of the spool ``label``."""
+    what = _SECTION_NAMES.get(label, "revolution of " + label)
+    return Variable(("rpm", f"sample_{label}", "node", "direction"), "m", f"Poincare section once per {what}")
+
+
+def spool_rpm_variable(spool: str) -> Variable:
+    """``rpm_<spool>``: the speed of a spool at each speed of the sweep."""
+    return Variable(("rpm",), "rpm", f"speed of {spool}")
+
+
+def sweep_variable(name: str, values, **fields) -> tuple:
+    """``(dims, values, attrs)`` of the sweep variable ``name`` as declared (a family member
+    ``poincare_<label>`` or ``rpm_<spool>`` too); ``fields`` fill its long name's template."""
+    if name in SWEEP_VARIABLES:
+        var = SWEEP_VARIABLES[name]
+    elif name.startswith("poincare_"):
+        var = poincare_variable(name[len("poincare_"):])
+    elif name.startswith("rpm_"):
+        var = spool_rpm_variable(name[len("rpm_"):])
+    else:
+        raise KeyError(f"{name!r} is not a declared sweep variable (rotorstudy.io.SWEEP_VARIABLES)")
+    values = np.asarray(values)
+    return var.dims, values, var.attrs(dtype=values.dtype if values.dtype.kind in "iu" else np.int32, **fields)
+
+
+def order_amplitude(sweep: xr.Dataset, node: int, order: float) -> np.ndarray:
+    """A sweep's y amplitude at ``order`` (of the reference spool) per speed, m: the node's
+    response at that order, from the stored order spectra."""
+    sel = sweep["spectrum"].sel(node=node)
+    return sel.sel(order=order, method="nearest").values
 
 
 def gather_sweep(paths_by_branch: dict) -> xr.Dataset:

@@ -6,7 +6,7 @@ import sys
 
 import numpy as np
 
-from rotorstudy.study import (ConfigError, all_studies, branches, case_dict, chunk_ids, chunk_speeds, sfd_case_dict,
+from rotorstudy.study.config import (ConfigError, all_studies, branches, case_dict, chunk_ids, chunk_speeds, sfd_case_dict,
                               sfd_variants, speed_grid, sweep_settings, validate_config)
 
 from rotorstudy.yamlio import numbers_as_floats
@@ -25,13 +25,15 @@ except ConfigError as exc:  # a bad config is the user's to fix: the message, no
 
 # Every rule depends on the package code its script runs, so a change in src/rotorstudy reruns
 # what it can change (numba caches are not inputs): the core (engine, forces, solver, analysis,
-# study, io, yamlio) for every rule, and each leaf module (which no core module imports,
+# study.config, study.sweep, io, yamlio) for every rule, and each leaf module (which no core module imports,
 # tests/test_package.py) only for the rules whose scripts import it: an edit of plots.py
 # redraws the figures and recomputes nothing.
 PKG = HERE / "src" / "rotorstudy"
 LEAF_MODULES = {"plots": ["plots.py"], "comparison": ["comparison.py"], "linear": ["linear.py", "plots.py"],
-                "calibration": ["calibration.py"], "cli": ["cli.py"],
-                "modal_energy": ["modal_energy.py", "calibration.py", "linear.py", "plots.py"]}
+                "calibration": ["calibration.py"],
+                "cli": ["cli.py", "calibration.py", "linear.py", "plots.py", "study/branches.py"],
+                "modal_energy": ["modal_energy.py", "calibration.py", "linear.py", "plots.py"],
+                "study.sfd": ["study/sfd.py"], "study.branches": ["study/branches.py"]}
 _LEAF_FILES = {str(PKG / f) for files in LEAF_MODULES.values() for f in files}
 CORE_CODE = sorted(f for f in glob.glob(str(PKG / "**" / "*.py"), recursive=True)
                    + glob.glob(str(PKG / "**" / "*.yaml"), recursive=True) if f not in _LEAF_FILES)
@@ -40,7 +42,8 @@ CORE_CODE = sorted(f for f in glob.glob(str(PKG / "**" / "*.py"), recursive=True
 def code(script):
     """The package files that a workflow script's results depend on."""
     text = (ROOT / "workflow" / "scripts" / f"{script}.py").read_text()
-    leaves = {f for mod, files in LEAF_MODULES.items() if re.search(rf"\brotorstudy\.{mod}\b", text) for f in files}
+    leaves = {f for mod, files in LEAF_MODULES.items() if re.search(rf"\brotorstudy\.{re.escape(mod)}\b", text)
+              for f in files}
     return CORE_CODE + sorted(str(PKG / f) for f in leaves)
 
 

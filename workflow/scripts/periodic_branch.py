@@ -3,7 +3,7 @@ import xarray as xr
 
 from rotorstudy.io import log_to, write_netcdf
 from rotorstudy.plots import periodic_branch_figure, save
-from rotorstudy.study import periodic_branch, write_bifurcation_table
+from rotorstudy.study.branches import periodic_branch, write_bifurcation_table
 
 log_to(snakemake.log[0])
 p = snakemake.params

@@ -1,5 +1,5 @@
 from rotorstudy.io import log_to, write_netcdf
-from rotorstudy.study import sfd_case, sfd_evaluation_rpm, sfd_run_up_rpms
+from rotorstudy.study.sfd import sfd_case, sfd_evaluation_rpm, sfd_run_up_rpms
 
 log_to(snakemake.log[0])
 wc = snakemake.wildcards

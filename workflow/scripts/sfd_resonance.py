@@ -1,5 +1,5 @@
 from rotorstudy.io import log_to, write_netcdf
-from rotorstudy.study import sfd_resonance
+from rotorstudy.study.sfd import sfd_resonance
 
 log_to(snakemake.log[0])
 spec = snakemake.params.spec

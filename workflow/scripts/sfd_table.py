@@ -4,7 +4,7 @@ import xarray as xr
 
 from rotorstudy.io import log_to
 from rotorstudy.plots import save, sfd_step_figure
-from rotorstudy.study import no_oil_branches, sfd_efficiency_table, sfd_evaluation_rpm, write_sfd_table
+from rotorstudy.study.sfd import no_oil_branches, sfd_efficiency_table, sfd_evaluation_rpm, write_sfd_table
 from rotorstudy.yamlio import load_yaml
 
 log_to(snakemake.log[0])

@@ -2,7 +2,7 @@ import time
 
 from rotorstudy import kernels_compiled
 from rotorstudy.io import log_to, write_netcdf
-from rotorstudy.study import ProgressLines, final_state, sweep_chunk
+from rotorstudy.study.sweep import ProgressLines, final_state, sweep_chunk
 
 log_to(snakemake.log[0])
 if not kernels_compiled():

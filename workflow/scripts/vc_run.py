@@ -1,5 +1,5 @@
 from rotorstudy.io import log_to, write_netcdf
-from rotorstudy.study import operating_point
+from rotorstudy.study.sweep import operating_point
 
 log_to(snakemake.log[0])
 ds, system, record = operating_point(snakemake.params.case, snakemake.params.rpm, "vc")

@@ -1,12 +1,30 @@
-"""Time integration of the nonlinear engine model at given speeds."""
-from .case import Case, CaseError, case_from_dict, load_case
-from .simulate import (Record, Settling, State, advance, restart_state, run_operating_point,
-                       section_clocks, start_state)
-from .system import SimulationError, System, build_system, set_time_step, static_equilibrium
+"""Time integration of the nonlinear engine model at given speeds.
 
-__all__ = [
-    "Case", "CaseError", "case_from_dict", "load_case", "Record", "Settling", "State", "advance",
-    "section_clocks",
-    "restart_state", "run_operating_point", "start_state", "SimulationError", "System",
-    "build_system", "set_time_step", "static_equilibrium",
-]
+The names below are imported on first use (PEP 562), so that the case reader
+(:mod:`.case`) can be imported without the integrator and Numba: the workflow's
+config checks build the study's DAG with it alone.
+"""
+from importlib import import_module
+
+_WHERE = {
+    "Case": "case", "CaseError": "case", "case_from_dict": "case", "load_case": "case",
+    "Record": "simulate", "Settling": "simulate", "State": "simulate", "advance": "simulate",
+    "restart_state": "simulate", "run_operating_point": "simulate", "section_clocks": "simulate",
+    "start_state": "simulate",
+    "SimulationError": "system", "System": "system", "build_system": "system", "set_time_step": "system",
+    "static_equilibrium": "system",
+}
+
+__all__ = sorted(_WHERE)
+
+
+def __getattr__(name):
+    if name in _WHERE:
+        value = getattr(import_module(f".{_WHERE[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

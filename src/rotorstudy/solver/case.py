@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import copy
 import hashlib
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 
 import yaml
@@ -30,27 +30,80 @@ import yaml
 from ..engine.model import EngineError
 from ..yamlio import load_yaml, validate_against_schema
 
-INTEGRATION_DEFAULTS = {
-    "steps_per_revolution": 256,
-    "rho_inf": 0.5,
-    # dt = T_ref / steps_per_revolution, at most max_time_step: below 9400 rpm 256 steps per
-    # revolution left the ball-pass contacts under-resolved (0.5-0.9 % in a peak-to-peak at 6300 rpm)
-    "max_time_step": 2.5e-5,
-    # steady state (rotorstudy.solver.simulate): windows of whole forcing periods compared a
-    # decay time apart until their statistics change by less than settle_tolerance x peak-to-peak
-    "settle_tolerance": 0.0025,
-    "settle_window_revolutions": 10,
-    "min_transient_revolutions": 0,
-    "max_transient_revolutions": 400,
-    # record: max(record_revolutions, record_forcing_periods x forcing period), whole forcing periods
-    "record_revolutions": 48,
-    "record_forcing_periods": 3,
-    "max_forcing_period_revolutions": 120,
-    "newton_tol": 1.0e-10,
-    "newton_max": 30,
-    "sfd_eps_limit": 0.995,
-    "bound_factor": 1000.0,
-}
+@dataclass(frozen=True)
+class IntegrationOptions:
+    """How an operating point is integrated and when it counts as steady (the case's
+    ``integration`` block), typed and checked once; change one by :func:`dataclasses.replace`.
+
+    Parameters
+    ----------
+    steps_per_revolution : int
+        Time steps per revolution of the reference spool; ``dt = T_ref / steps_per_revolution``,
+        at most ``max_time_step``.
+    rho_inf : float
+        Spectral radius of generalized-alpha at infinite frequency (0-1).
+    max_time_step : float
+        Largest time step, s: below 9400 rpm 256 steps per revolution left the ball-pass
+        contacts under-resolved (0.5-0.9 % in a peak-to-peak at 6300 rpm).
+    settle_tolerance : float
+        The steady-state test (:mod:`rotorstudy.solver.simulate`): windows of whole forcing
+        periods compared a decay time apart until their statistics change by less than this
+        times the peak-to-peak.
+    settle_window_revolutions, min_transient_revolutions, max_transient_revolutions : float
+        The test's window, and the least and most transient before the record, in reference
+        revolutions.
+    record_revolutions : float
+        Record length: max(record_revolutions, record_forcing_periods x forcing period), whole
+        forcing periods.
+    record_forcing_periods : int
+        See ``record_revolutions`` (at least 2: the period test compares forcing periods).
+    max_forcing_period_revolutions : float
+        A longer forcing period counts as none (no period is tested).
+    newton_tol : float
+        Tolerance of the Newton solve on the link coordinates, m.
+    newton_max : int
+        Newton updates allowed per step.
+    sfd_eps_limit : float
+        An SFD eccentricity ratio at or above this stops the run (the ring reached its clearance).
+    bound_factor : float
+        A link displacement beyond this times its clearance or gap stops the run.
+    """
+
+    steps_per_revolution: int = 256
+    rho_inf: float = 0.5
+    max_time_step: float = 2.5e-5
+    settle_tolerance: float = 0.0025
+    settle_window_revolutions: float = 10.0
+    min_transient_revolutions: float = 0.0
+    max_transient_revolutions: float = 400.0
+    record_revolutions: float = 48.0
+    record_forcing_periods: int = 3
+    max_forcing_period_revolutions: float = 120.0
+    newton_tol: float = 1.0e-10
+    newton_max: int = 30
+    sfd_eps_limit: float = 0.995
+    bound_factor: float = 1000.0
+
+    def __post_init__(self):
+        for f in fields(self):
+            value = getattr(self, f.name)
+            typed = int(value) if f.type == "int" else float(value)
+            if f.type == "int" and typed != value:
+                raise CaseError(f"integration.{f.name}: {value!r} is not a whole number")
+            object.__setattr__(self, f.name, typed)
+
+    @classmethod
+    def from_mapping(cls, mapping: dict | None) -> "IntegrationOptions":
+        """The options of a case's ``integration`` block (validated by the case schema), the
+        defaults for the keys it leaves out."""
+        return cls(**(mapping or {}))
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+#: the defaults of the ``integration`` block (:class:`IntegrationOptions`)
+INTEGRATION_DEFAULTS = IntegrationOptions().as_dict()
 
 _POSITIVE = {"type": "number", "exclusiveMinimum": 0}
 
@@ -173,7 +226,7 @@ class Case:
     rub_enabled: bool = False
     rub: dict = field(default_factory=dict)
     unbalance: list = field(default_factory=list)
-    integration: dict = field(default_factory=lambda: dict(INTEGRATION_DEFAULTS))
+    integration: IntegrationOptions = field(default_factory=IntegrationOptions)
     record_nodes: list = field(default_factory=list)
     reduction: dict | None = None  # {"max_frequency": Hz, "keep_nodes": [...]}: component modes
     source_text: str = ""
@@ -241,8 +294,7 @@ def case_from_dict(doc: dict, filename: str = "<case>", base_dir: Path | None = 
         engine_path = base_dir / engine_path
     sup = doc.get("supports", {})
     rub = dict(doc.get("rub", {}))
-    integ = dict(INTEGRATION_DEFAULTS)
-    integ.update(doc.get("integration", {}))
+    integ = IntegrationOptions.from_mapping(doc.get("integration"))
     return Case(
         engine_path=str(engine_path),
         name=doc.get("name", Path(filename).stem),
@@ -275,5 +327,5 @@ def load_case(path) -> Case:
     return case_from_dict(doc, str(path), path.parent)
 
 
-__all__ = ["Case", "CaseError", "EngineError", "case_from_dict", "load_case", "reference_problems",
-           "INTEGRATION_DEFAULTS"]
+__all__ = ["Case", "CaseError", "EngineError", "IntegrationOptions", "case_from_dict", "load_case",
+           "reference_problems", "INTEGRATION_DEFAULTS"]

@@ -194,15 +194,14 @@ def engine_flow(system, angles, newton_tol=1e-13):
     Returns ``(flow, steps)``; the Newton tolerance of the link solve is tightened to
     ``newton_tol`` (m) inside ``flow`` so that its differences are not the solver's noise.
     """
-    from .simulate import advance, newton_tolerance
+    from .simulate import advance
 
     steps = forcing_period_steps(system)
     angles = np.asarray(angles, float).copy()
 
     def flow(x):
         st = _section_state(system, x, angles)
-        with newton_tolerance(system, newton_tol):
-            advance(system, st, steps)
+        advance(system, st, steps, newton_tol=newton_tol)
         return np.concatenate([st.q, st.v])
 
     return flow, steps

@@ -37,7 +37,7 @@ Record
 from __future__ import annotations
 
 import math
-from contextlib import contextmanager
+from typing import NamedTuple
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -136,26 +136,29 @@ _REASONS = {
 }
 
 
-@contextmanager
-def newton_tolerance(system: System, tol: float):
-    """Run the link solve with its tolerance tightened to at most ``tol`` (m), then restore it:
-    for differences of nearby trajectories (shooting, Lyapunov exponents), which the solver's
-    own convergence error would otherwise swamp."""
-    integ = system.case.integration
-    saved = integ["newton_tol"]
-    integ["newton_tol"] = min(saved, tol)
-    try:
-        yield
-    finally:
-        integ["newton_tol"] = saved
+class Advanced(NamedTuple):
+    """What :func:`advance` returns: the recorded displacements and velocities (steps x DOFs),
+    the Newton updates per step, the largest SFD eccentricity ratio of the call, per recorded
+    step the largest of that step, and the work done (:data:`WORK_COUNTS` -> count)."""
+
+    rec_q: np.ndarray
+    rec_v: np.ndarray
+    newton_per_step: float
+    eps_peak: float
+    rec_eps: np.ndarray
+    work: dict
 
 
-def advance(system: System, state: State, n_steps: int, rec_dofs=None) -> tuple:
+#: the work counters of a run (steps, Newton updates, link-force evaluations, factorizations)
+WORK_COUNTS = ("steps", "newton_updates", "link_evaluations", "factorizations")
+
+
+def advance(system: System, state: State, n_steps: int, rec_dofs=None, newton_tol: float | None = None) -> Advanced:
     """Integrate ``n_steps`` from ``state`` (in place), recording ``rec_dofs`` every step.
 
-    Returns ``(rec_q, rec_v, newton_per_step, eps_peak, rec_eps)``: the recorded displacements
-    and velocities (steps x DOFs), the Newton updates per step, the largest SFD eccentricity
-    ratio of the call and, per recorded step, the largest of that step.
+    ``newton_tol`` (m) tightens the link solve's tolerance below the case's for this call: for
+    differences of nearby trajectories (shooting, Lyapunov exponents), which the solver's own
+    convergence error would otherwise swamp. Returns an :class:`Advanced`.
 
     The kernel runs in local time from 0 with the spools starting at
     ``state.angles``; the state's time and angles move on by ``n_steps dt``.
@@ -183,25 +186,25 @@ def advance(system: System, state: State, n_steps: int, rec_dofs=None) -> tuple:
     links = (sa["dof_a"], sa["dof_b"], sa["PT"], sa["p_ranges"], sa["S"], L.kinds, L.params, system.omegas, angle0,
              L.dirs, L.bound)
     record = (rec_idx, 1 if rec_dofs is not None else 0, rec_q, rec_v, rec_eps)
+    tol = integ.newton_tol if newton_tol is None else min(integ.newton_tol, float(newton_tol))
     status, done, newton, eps_peak, evaluations, factorizations = generalized_alpha_run(
         q, v, a, 0.0, system.dt, int(n_steps), sa["rho_inf"], linear, loads, links, record,
-        float(integ["newton_tol"]), int(integ["newton_max"]))
+        float(tol), int(integ.newton_max))
     state.q[perm], state.v[perm], state.a[perm] = q, v, a
-    system.run_stats = dict(steps=int(done), newton_updates=int(newton), link_evaluations=int(evaluations),
-                            factorizations=int(factorizations))
-    if status == OK and eps_peak >= float(integ["sfd_eps_limit"]):
+    work = dict(zip(WORK_COUNTS, (int(done), int(newton), int(evaluations), int(factorizations))))
+    if status == OK and eps_peak >= float(integ.sfd_eps_limit):
         status = SFD_CONTACT
     if status != OK:
         t_fail = state.t + done * system.dt
         reason = _REASONS[status].format(eps=eps_peak)
         if status == NEWTON_FAILED:
-            reason += (f" within integration.newton_max = {int(integ['newton_max'])} updates to integration.newton_tol = "
-                       f"{float(integ['newton_tol']):g} m (allowed: newton_max 1-1000; the default 30 converges "
+            reason += (f" within integration.newton_max = {int(integ.newton_max)} updates to integration.newton_tol = "
+                       f"{float(tol):g} m (allowed: newton_max 1-1000; the default 30 converges "
                        "where the physics does)")
         raise SimulationError(f"{system.describe()}: diverged at t = {t_fail:.6g} s: {reason}")
     state.t += n_steps * system.dt
     state.angles = state.angles + system.omegas * (n_steps * system.dt)
-    return rec_q, rec_v, newton / max(n_steps, 1), eps_peak, rec_eps
+    return Advanced(rec_q, rec_v, newton / max(n_steps, 1), eps_peak, rec_eps, work)
 
 
 @dataclass
@@ -236,7 +239,7 @@ def forcing_period_revolutions(system: System) -> float:
     """The forcing period in reference revolutions if it is at most the case's
     ``max_forcing_period_revolutions``, else NaN (then treated as having none)."""
     forcing = system.forcing_period()
-    limit = float(system.case.integration["max_forcing_period_revolutions"])
+    limit = float(system.case.integration.max_forcing_period_revolutions)
     return float(forcing) if forcing is not None and float(forcing) <= limit else float("nan")
 
 
@@ -246,9 +249,9 @@ def record_lengths(system: System) -> tuple:
     integ = system.case.integration
     t_f = forcing_period_revolutions(system)
     unit = t_f if np.isfinite(t_f) else 1.0
-    window = unit * np.ceil(float(integ["settle_window_revolutions"]) / unit - 1e-9)
-    record = unit * np.ceil(max(float(integ["record_revolutions"]),
-                                (int(integ["record_forcing_periods"]) * t_f) if np.isfinite(t_f) else 0.0)
+    window = unit * np.ceil(float(integ.settle_window_revolutions) / unit - 1e-9)
+    record = unit * np.ceil(max(float(integ.record_revolutions),
+                                (int(integ.record_forcing_periods) * t_f) if np.isfinite(t_f) else 0.0)
                             / unit - 1e-9)
     return float(window), float(record)
 
@@ -268,14 +271,14 @@ def settling_plan(system: System, max_transient_revolutions=None, decay_time=Non
     window, record = record_lengths(system)
     if record > MAX_RECORD_REVOLUTIONS:
         raise CaseError(
-            f"{system.case.source_path}: integration.record_forcing_periods: {integ['record_forcing_periods']} "
+            f"{system.case.source_path}: integration.record_forcing_periods: {integ.record_forcing_periods} "
             f"forcing periods of {t_f:g} revolutions make a record of {record:g} revolutions; allowed: at most "
             f"{MAX_RECORD_REVOLUTIONS} (fewer periods, or a lower max_forcing_period_revolutions)")
-    n_period = int(integ["record_forcing_periods"]) - 1
+    n_period = int(integ.record_forcing_periods) - 1
     lag_unit = float(math.lcm(*range(1, n_period + 1)) * t_f) if np.isfinite(t_f) else 1.0
     tau = linearised_decay_time(system) if decay_time is None else decay_time
     revs_per_second = system.reference_omega / (2 * np.pi)
-    max_tr = float(integ["max_transient_revolutions"] if max_transient_revolutions is None
+    max_tr = float(integ.max_transient_revolutions if max_transient_revolutions is None
                    else max_transient_revolutions)
     tau_revs = min(tau * revs_per_second, max_tr + record)
     lag = lag_unit * np.ceil(max(record - window, tau_revs, 1.0) / lag_unit - 1e-9)
@@ -283,7 +286,7 @@ def settling_plan(system: System, max_transient_revolutions=None, decay_time=Non
     check = max(1, steps(window) // 3)
     return _Plan(window=steps(window), lag=steps(lag), record=steps(record), check=check,
                  decay=max(check, steps(tau_revs)),
-                 min_transient=steps(float(integ["min_transient_revolutions"])), max_transient=steps(max_tr),
+                 min_transient=steps(float(integ.min_transient_revolutions)), max_transient=steps(max_tr),
                  lag_unit=max(1, steps(lag_unit)),
                  settling=Settling(verdict="unsettled", transient_revolutions=0.0, residual=float("nan"),
                                    statistics_residual=float("nan"), decay_time=float(tau), lag_revolutions=float(lag),
@@ -453,7 +456,7 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
         (for continuation).
     """
     integ = system.case.integration
-    tol = float(integ["settle_tolerance"])
+    tol = float(integ.settle_tolerance)
     nodes = list(system.case.record_nodes if record_nodes is None else record_nodes)
     state = start_state(system) if state is None else state
     plan = settling_plan(system, max_transient_revolutions, decay_time)
@@ -463,15 +466,15 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
     newton_total = 0.0
     eps_peak = 0.0
     done = 0
-    work = dict(steps=0, newton_updates=0, link_evaluations=0, factorizations=0)
+    work = dict.fromkeys(WORK_COUNTS, 0)
 
-    def count():
+    def count(run: Advanced) -> Advanced:
         for k in work:
-            work[k] += system.run_stats.get(k, 0)
+            work[k] += run.work[k]
+        return run
 
     if plan.min_transient > 0:
-        advance(system, state, plan.min_transient)
-        count()
+        count(advance(system, state, plan.min_transient))
         done = plan.min_transient
     tests = []  # (steps done, orbit residual, statistics residual, window statistics) of every test
     residual = stat_residual = float("nan")
@@ -480,8 +483,7 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
     recorded = 0
     while True:
         n = first if recorded == 0 else plan.check
-        rec_q, rec_v, newton, eps, rec_eps = advance(system, state, n, dofs)
-        count()
+        rec_q, rec_v, newton, eps, rec_eps, _ = count(advance(system, state, n, dofs))
         newton_total += newton * n
         eps_peak = max(eps_peak, eps)
         done += n

@@ -65,7 +65,6 @@ class System:
     dt: float = 0.0
     steps_per_revolution: int = 0
     step_arrays: dict = field(default_factory=dict, repr=False)
-    run_stats: dict = field(default_factory=dict, repr=False)  # counters of the last advance()
 
     @property
     def n(self) -> int:
@@ -175,11 +174,11 @@ class System:
     def time_step_note(self) -> str:
         """The step used, and whether ``max_time_step`` raised the case's steps per revolution
         (then a change of ``steps_per_revolution`` below the raised number changes nothing)."""
-        asked = int(self.case.integration["steps_per_revolution"])
+        asked = int(self.case.integration.steps_per_revolution)
         note = f"time step {self.dt:.4g} s ({self.steps_per_revolution} steps per revolution of the reference spool"
         if self.steps_per_revolution > asked:
             return note + (f"; integration.steps_per_revolution {asked} raised by integration.max_time_step "
-                           f"{float(self.case.integration['max_time_step']):g} s)")
+                           f"{float(self.case.integration.max_time_step):g} s)")
         return note + ")"
 
 
@@ -187,7 +186,7 @@ def _link_table(engine: Engine, assembly: Assembly, case: Case) -> LinkTable:
     dofs = assembly.dofs
     spool_index = {s: i for i, s in enumerate(engine.spools)}
     names, kinds, params, da, db, bound = [], [], [], [], [], []
-    bf = float(case.integration["bound_factor"])
+    bf = float(case.integration.bound_factor)
 
     def add(name, kind, row, node_a, node_b, lim):
         names.append(name)
@@ -364,12 +363,12 @@ def steps_per_revolution(case: Case, rpm: float) -> int:
     resonances near 20 kHz) are poorly resolved and Newton struggles; the cap
     keeps ``dt`` at most ``max_time_step`` (default 25 us).
     """
-    n = int(case.integration["steps_per_revolution"])
+    n = int(case.integration.steps_per_revolution)
     period = 60.0 / rpm
-    raised = period / float(case.integration["max_time_step"])
+    raised = period / float(case.integration.max_time_step)
     if raised > MAX_STEPS_PER_REVOLUTION:
         raise CaseError(
-            f"{case.source_path}: integration.max_time_step: {case.integration['max_time_step']!r} s asks for "
+            f"{case.source_path}: integration.max_time_step: {case.integration.max_time_step!r} s asks for "
             f"{raised:.3g} steps per revolution at {rpm:g} rpm; allowed: at most {MAX_STEPS_PER_REVOLUTION} "
             f"(max_time_step >= {period / MAX_STEPS_PER_REVOLUTION:.3g} s at this speed)")
     return max(n, int(np.ceil(raised)))
@@ -386,7 +385,7 @@ def set_time_step(system: System, steps_per_revolution: int, fused: bool | None 
     period = 60.0 / system.rpm
     dt = period / steps_per_revolution
     a = system.assembly
-    rho_inf = float(system.case.integration["rho_inf"])
+    rho_inf = float(system.case.integration.rho_inf)
     A = effective_matrix(a.K, system.Ct, a.M, dt, rho_inf)
     perm, blk_start = block_order(A)
     where = np.empty_like(perm)
