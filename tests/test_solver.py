@@ -112,7 +112,7 @@ def test_matches_independent_stiff_solver(paper_system_short):
 def test_block_order_inverse_is_the_dense_inverse(paper_system_short):
     """The effective matrix splits into rotor1, rotor2 and the static structure's two planes;
     the block inverses are the dense inverse, and P = A^-1 B touches only two blocks per link."""
-    from rotorstudy.solver.generalized_alpha import effective_matrix
+    from rotorstudy.solver.linear_step import effective_matrix
 
     s = paper_system_short
     sa = s.step_arrays
@@ -205,7 +205,7 @@ def test_vc_vibration_peaks_where_eq30_puts_them():
 
 def test_block_solves_match_dense_solve_for_small_and_large_blocks():
     """Blocks up to 64 DOFs go through a vectorised loop, larger ones through BLAS."""
-    from rotorstudy.solver.generalized_alpha import _block_solve, _block_solve_blas, block_inverse
+    from rotorstudy.solver.linear_step import _block_solve, _block_solve_blas, block_inverse
 
     rng = np.random.default_rng(5)
     for sizes in ([20, 30, 12], [100, 20]):
@@ -242,9 +242,9 @@ def test_system_at_a_new_speed_like_a_fresh_build():
 def test_step_kernels_match_dense_linear_algebra(paper_system_short):
     """The step's sparse history product, ``A q``, ``P g`` by column ranges and the small LU
     against their dense NumPy twins on the paper's engine (block order)."""
-    from rotorstudy.solver.generalized_alpha import (_add_columns, _effective_product, _history_product,
-                                                     _lu_factor, _lu_solve, alpha_parameters, effective_matrix,
-                                                     history_operator)
+    from rotorstudy.solver.linear_step import (_add_columns, _effective_product, _history_product, alpha_parameters,
+                                               effective_matrix, history_operator)
+    from rotorstudy.solver.link_solve import _lu_factor, _lu_solve
 
     s = paper_system_short
     sa, a = s.step_arrays, s.assembly
@@ -339,9 +339,9 @@ def test_fused_and_sparse_linear_parts_give_the_same_step(doc):
 
 def test_fused_history_kernels_match_dense_linear_algebra(paper_system_short):
     """``_fused_history`` and ``_add_harmonic_response`` against ``A^-1`` applied densely."""
-    from rotorstudy.solver.generalized_alpha import (_add_harmonic_response, _fused_history, alpha_parameters,
-                                                     block_inverse, effective_matrix, fused_history_operator,
-                                                     harmonic_columns)
+    from rotorstudy.solver.linear_step import (_add_harmonic_response, _fused_history, alpha_parameters,
+                                               block_inverse, effective_matrix, fused_history_operator,
+                                               harmonic_columns)
 
     s = paper_system_short
     sa, a = s.step_arrays, s.assembly

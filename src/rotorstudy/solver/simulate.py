@@ -43,7 +43,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..analysis.regimes import VERDICTS
-from .generalized_alpha import BOUND_EXCEEDED, NEWTON_FAILED, NONFINITE, OK, SFD_CONTACT, generalized_alpha_run
+from .generalized_alpha import (BOUND_EXCEEDED, NEWTON_FAILED, NONFINITE, OK, SFD_CONTACT, LinearStructure, LinkTable,
+                                Loads, NewtonOptions, Recording, generalized_alpha_run)
 from .case import MAX_RECORD_REVOLUTIONS, CaseError
 from .system import SimulationError, System, static_equilibrium
 
@@ -180,16 +181,16 @@ def advance(system: System, state: State, n_steps: int, rec_dofs=None, newton_to
     L = system.links
     angle0 = np.asarray(state.angles, float)
     exc_phase = system.exc_phase + angle0[system.exc_spool]
-    linear = (sa["h_ptr"], sa["h_idx"], sa["h_val"], sa["a_val"], sa["blk_start"], sa["blk_inv"], sa["blk_hist"],
-              sa["q_force"])
-    loads = (sa["f_const"], sa["exc_dofs"], system.exc_amp, system.exc_omega, exc_phase, sa["exc_cols"])
-    links = (sa["dof_a"], sa["dof_b"], sa["PT"], sa["p_ranges"], sa["S"], L.kinds, L.params, system.omegas, angle0,
-             L.dirs, L.bound)
-    record = (rec_idx, 1 if rec_dofs is not None else 0, rec_q, rec_v, rec_eps)
+    linear = LinearStructure(sa["h_ptr"], sa["h_idx"], sa["h_val"], sa["a_val"], sa["blk_start"], sa["blk_inv"],
+                             sa["blk_hist"], sa["q_force"])
+    loads = Loads(sa["f_const"], sa["exc_dofs"], system.exc_amp, system.exc_omega, exc_phase, sa["exc_cols"])
+    links = LinkTable(sa["dof_a"], sa["dof_b"], sa["PT"], sa["p_ranges"], sa["S"], L.kinds, L.params, system.omegas,
+                      angle0, L.dirs, L.bound)
+    record = Recording(rec_idx, 1 if rec_dofs is not None else 0, rec_q, rec_v, rec_eps)
     tol = integ.newton_tol if newton_tol is None else min(integ.newton_tol, float(newton_tol))
     status, done, newton, eps_peak, evaluations, factorizations = generalized_alpha_run(
         q, v, a, 0.0, system.dt, int(n_steps), sa["rho_inf"], linear, loads, links, record,
-        float(tol), int(integ.newton_max))
+        NewtonOptions(float(tol), int(integ.newton_max)))
     state.q[perm], state.v[perm], state.a[perm] = q, v, a
     work = dict(zip(WORK_COUNTS, (int(done), int(newton), int(evaluations), int(factorizations))))
     if status == OK and eps_peak >= float(integ.sfd_eps_limit):

@@ -20,9 +20,9 @@ from ..forces import bearing, linear_bearing, rub, sfd
 from ..forces.links import BEARING, LINEAR, N_PARAMS, PHASE_SOURCE, RUB, direction_table, link_forces_at, share_phases
 from ..yamlio import raise_problems
 from .case import MAX_STEPS_PER_REVOLUTION, Case, CaseError, reference_problems
-from .generalized_alpha import (_block_solve, alpha_parameters, block_inverse, block_order, column_ranges,
-                                effective_matrix, fused_history_operator, harmonic_columns, history_operator,
-                                use_fused_history)
+from .linear_step import (_block_solve, alpha_parameters, block_inverse, block_order, column_ranges,
+                          effective_matrix, fused_history_operator, harmonic_columns, history_operator,
+                          use_fused_history)
 
 
 class SimulationError(RuntimeError):
@@ -380,7 +380,7 @@ def set_time_step(system: System, steps_per_revolution: int, fused: bool | None 
     Everything the kernel sees is in block order (:func:`block_order`): ``perm``
     maps solver positions to DOFs, and :func:`advance` permutes the state in and out.
     ``fused`` chooses the form of the step's linear part (default: the cheaper one,
-    :func:`~rotorstudy.solver.generalized_alpha.use_fused_history`); both give the same step.
+    :func:`~rotorstudy.solver.linear_step.use_fused_history`); both give the same step.
     """
     period = 60.0 / system.rpm
     dt = period / steps_per_revolution
