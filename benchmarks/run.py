@@ -124,7 +124,8 @@ def shooting_cost(rpm=20100.0, repeat=3):
     linear supports and the rub (Fig 14a's case), from the settled state of a time integration:
     median wall times and the integrations over one forcing period (flow evaluations) each takes."""
     from rotorstudy.solver import run_operating_point
-    from rotorstudy.solver.shooting import engine_flow, engine_scale, floquet_multipliers, periodic_orbit
+    from rotorstudy.orbits import ShootingOptions, floquet_multipliers, periodic_orbit
+    from rotorstudy.solver.engine_orbits import engine_flow, engine_scale
 
     case = case_from_dict(dict(BASE, supports=dict(variant="linear", springs=GROUP2),
                                rub=dict(enabled=True, k_c=1e9)))
@@ -136,10 +137,10 @@ def shooting_cost(rpm=20100.0, repeat=3):
     out = {}
 
     def solve():
-        out["orbit"] = periodic_orbit(flow, x0, scale, tol=1e-8)
+        out["orbit"] = periodic_orbit(flow, x0, scale, ShootingOptions(tol=1e-8))
 
     def multipliers():
-        out["mu"] = floquet_multipliers(flow, out["orbit"].x, scale, k=6)
+        out["mu"] = floquet_multipliers(flow, out["orbit"].x, scale, ShootingOptions(multipliers=6))
 
     t_orbit, _ = median_time(solve, repeat)
     calls = {"n": 0}
@@ -149,7 +150,7 @@ def shooting_cost(rpm=20100.0, repeat=3):
         return flow(x)
 
     t_mu, _ = median_time(multipliers, repeat)
-    floquet_multipliers(counted, out["orbit"].x, scale, k=6)
+    floquet_multipliers(counted, out["orbit"].x, scale, ShootingOptions(multipliers=6))
     return dict(rpm=rpm, state_size=2 * s.n, steps_per_flow=steps, orbit_wall_s=t_orbit,
                 orbit_flow_evaluations=out["orbit"].flow_evaluations, orbit_newton=out["orbit"].newton_iterations,
                 multipliers_wall_s=t_mu, multipliers_flow_evaluations=calls["n"],

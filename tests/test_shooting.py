@@ -1,4 +1,5 @@
-"""Periodic orbits by shooting and their Floquet multipliers (rotorstudy.solver.shooting):
+"""Periodic orbits by shooting and their Floquet multipliers (rotorstudy.orbits, and the engine
+through rotorstudy.solver.engine_orbits):
 a linear forced oscillator in closed form, the forced Duffing oscillator against harmonic
 balance and Liouville's formula, and the engine against its own time integration."""
 import numpy as np
@@ -6,7 +7,9 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
-from rotorstudy.solver.shooting import engine_flow, engine_scale, floquet_multipliers, periodic_orbit, stability
+from rotorstudy.orbits import (ContinuationOptions, OrbitProblem, ShootingOptions, continuation, floquet_multipliers,
+                               periodic_orbit, stability)
+from rotorstudy.solver.engine_orbits import engine_flow, engine_problem, engine_scale
 
 
 def _linear_oscillator():
@@ -30,10 +33,10 @@ def test_linear_forced_oscillator_orbit_and_multipliers_in_closed_form():
     def flow(x):  # exact: homogeneous part decays by E, the particular part is periodic
         return E @ (x - P.real) + P.real
 
-    orbit = periodic_orbit(flow, np.zeros(4), np.ones(4), tol=1e-12)
+    orbit = periodic_orbit(flow, np.zeros(4), np.ones(4), ShootingOptions(tol=1e-12))
     assert orbit.converged and orbit.newton_iterations <= 2
     assert np.allclose(orbit.x, P.real, atol=1e-10)
-    mu = floquet_multipliers(flow, orbit.x, np.ones(4), k=4)
+    mu = floquet_multipliers(flow, orbit.x, np.ones(4), ShootingOptions(multipliers=4))
     expected = np.exp(np.linalg.eigvals(A) * T)
     assert np.allclose(np.sort(np.abs(mu)), np.sort(np.abs(expected)), rtol=1e-6)
     assert np.allclose(np.sort_complex(mu), np.sort_complex(expected), atol=1e-6)
@@ -80,10 +83,10 @@ def test_duffing_three_orbits_match_harmonic_balance_and_liouville():
     for a in amps:
         phase = np.arctan2(DELTA * OMEGA, ALPHA - OMEGA ** 2 + 0.75 * BETA * a * a)
         x0 = np.array([a * np.cos(phase), a * OMEGA * np.sin(phase)])
-        orbit = periodic_orbit(flow, x0, np.array([1.0, 1.0]), tol=1e-9)
+        orbit = periodic_orbit(flow, x0, np.array([1.0, 1.0]), ShootingOptions(tol=1e-9))
         assert orbit.converged, orbit.history
         assert first_harmonic(orbit.x) == pytest.approx(a, rel=0.03)
-        mu = floquet_multipliers(flow, orbit.x, np.array([1.0, 1.0]), k=2)
+        mu = floquet_multipliers(flow, orbit.x, np.array([1.0, 1.0]), ShootingOptions(multipliers=2))
         assert np.prod(mu).real == pytest.approx(np.exp(-DELTA * T), rel=1e-4)
         verdicts.append((stability(mu), mu))
     assert [v for v, _ in verdicts] == ["stable", "unstable", "stable"]
@@ -117,12 +120,12 @@ def test_engine_orbit_equals_the_settled_time_integration():
     assert steps == int(float(s.forcing_period()) * s.steps_per_revolution)
     x0 = np.concatenate([state.q, state.v])
     scale = engine_scale(s, x0)
-    orbit = periodic_orbit(flow, x0, scale, tol=1e-8)
+    orbit = periodic_orbit(flow, x0, scale, ShootingOptions(tol=1e-8))
     assert orbit.converged, orbit.history
     rec_dofs = s.assembly.dofs.indices(rec.dofs)
     ptp = np.ptp(rec.q, axis=0).max()
     assert np.abs(orbit.x[rec_dofs] - x0[rec_dofs]).max() < 1e-3 * ptp
-    mu = floquet_multipliers(flow, orbit.x, scale, k=6)
+    mu = floquet_multipliers(flow, orbit.x, scale, ShootingOptions(multipliers=6))
     assert stability(mu) == "stable"
 
 
@@ -133,13 +136,13 @@ def test_engine_period_doubling_where_the_sweep_turns_period_two():
     by bisection to 10 rpm; at 25050 rpm, labelled period-2 by the classifier from the time
     integration, the period-1 orbit is unstable by its multiplier below -1."""
     from rotorstudy.solver import build_system, run_operating_point
-    from rotorstudy.solver.shooting import bifurcation_type, engine_orbit_at, locate_stability_change
+    from rotorstudy.orbits import bifurcation_type, locate_stability_change, orbit_at as orbit_at_of
 
     case = _linear_support_rub_case(2e8)
     s = build_system(case, 24600.0)
     rec, state = run_operating_point(s)
     assert rec.settling.settled
-    orbit_at = engine_orbit_at(case, state.angles, engine=s.engine)
+    orbit_at = orbit_at_of(engine_problem(case, state.angles, engine=s.engine))
     x = np.concatenate([state.q, state.v])
     _, mu_p2 = orbit_at(25050.0, x)
     assert bifurcation_type(mu_p2) == "period-doubling" and mu_p2[0].real < -1.05
@@ -242,8 +245,6 @@ def test_arclength_continuation_passes_both_folds_of_the_duffing_response():
     harmonic-balance folds (closed form: where its amplitude equation gains two roots) within
     2 %; every orbit's first harmonic is a balance root within 3 %; the orbits between the folds
     are unstable by a real multiplier above 1 and those outside them stable."""
-    from rotorstudy.solver.shooting import arclength_orbits
-
     flow_at, first_harmonic = _duffing_flow_at()
     grid = np.arange(0.8, 2.2, 1e-3)
     three = np.array([len(_harmonic_balance_roots(w)) == 3 for w in grid])
@@ -251,8 +252,11 @@ def test_arclength_continuation_passes_both_folds_of_the_duffing_response():
     a0 = _harmonic_balance_roots(0.8)[0]
     phase = np.arctan2(DELTA * 0.8, ALPHA - 0.64 + 0.75 * BETA * a0 * a0)
     x0 = np.array([a0 * np.cos(phase), a0 * 0.8 * np.sin(phase)])
-    points, folds = arclength_orbits(flow_at, x0, 0.8, np.array([1.0, 1.0]), 0.1, (0.8, 2.0), ds=0.4,
-                                     ds_max=0.8, tol=1e-9, k=2)
+    problem = OrbitProblem(flow_at, lambda x, w: np.array([1.0, 1.0]))
+    options = ContinuationOptions(method="arclength", p_scale=0.1, ds=0.4, ds_max=0.8, locate_tol=1e-3,
+                                  shooting=ShootingOptions(tol=1e-9, multipliers=2))
+    branch = continuation(problem, x0, [0.8, 2.0], options)
+    points, folds = branch.points, branch.folds
     assert points[-1].parameter > 2.0  # through to the end of the range
     assert len(folds) == 2
     upper, lower = sorted(folds)[::-1]
@@ -281,7 +285,7 @@ def test_arclength_continuation_on_the_engine_follows_the_natural_branch():
     from conftest import ENGINE
 
     from rotorstudy.solver import build_system, case_from_dict, run_operating_point
-    from rotorstudy.solver.shooting import arclength_orbits, engine_flow_at, engine_shooter
+    from rotorstudy.orbits import shoot
 
     springs = {f"cage{i}": {"kx": k, "ky": k} for i, k in zip(range(1, 7), [5e7, 1.5e7, 1.5e7, 1e7, 5e7, 1.5e7])}
     case = case_from_dict(dict(engine=str(ENGINE), speed_ratio=1.5, supports=dict(variant="linear", springs=springs),
@@ -291,17 +295,17 @@ def test_arclength_continuation_on_the_engine_follows_the_natural_branch():
     s = build_system(case, 24300.0)
     _, state = run_operating_point(s)
     x0 = np.concatenate([state.q, state.v])
-    scale = engine_scale(s, x0)
-    flow_at = engine_flow_at(case, state.angles, engine=s.engine)
-    points, folds = arclength_orbits(flow_at, x0, 24300.0, scale, 100.0, (24300.0, 25000.0), ds=2.0, ds_max=3.0,
-                                     k=4)
+    problem = engine_problem(case, state.angles, engine=s.engine)
+    options = ContinuationOptions(method="arclength", p_scale=100.0, ds=2.0, ds_max=3.0, locate=False,
+                                  shooting=ShootingOptions(multipliers=4))
+    branch = continuation(problem, x0, [24300.0, 25000.0], options)
+    points, folds = branch.points, branch.folds
     rpm = np.array([pt.parameter for pt in points])
     assert folds == [] and np.all(np.diff(rpm) > 0) and rpm[-1] > 25000.0
     largest = np.array([np.abs(pt.multipliers).max() for pt in points])
     assert largest[0] < 1.0 < largest[-1]  # through the period doubling
-    shoot = engine_shooter(case, state.angles, k=4, engine=s.engine)
     for pt in (points[1], points[-1]):
-        orbit, mu = shoot(pt.parameter, pt.x)
+        orbit, mu = shoot(problem, pt.parameter, pt.x, options.shooting)
         assert orbit.converged and orbit.newton_iterations <= 1  # already the orbit there
         assert np.abs(mu).max() == pytest.approx(np.abs(pt.multipliers).max(), rel=1e-3)
 
@@ -310,7 +314,7 @@ def test_a_change_whose_bisection_fails_is_kept_unresolved():
     """Shooting can fail inside a grid interval (the branch turns, or the guess is poor): the
     stability change is then reported over the grid interval, typed by its unstable side, with
     the reason, instead of the whole branch failing."""
-    from rotorstudy.solver.shooting import BranchPoint, stability_changes
+    from rotorstudy.orbits import BranchPoint, stability_changes
 
     def orbit_at(p, guess):
         raise ValueError(f"shooting did not converge at {p:g}")
@@ -329,7 +333,7 @@ def test_duffing_period_doubling_cascade_in_the_published_windows():
     through -1 (located by bisection between 0.20 and 0.28), the period-2 orbit it gives way to
     is stable at 0.28, and that one doubles again before 0.29 (a multiplier of the two-period
     map below -1)."""
-    from rotorstudy.solver.shooting import bifurcation_type, locate_stability_change
+    from rotorstudy.orbits import bifurcation_type, locate_stability_change
 
     w, damping = 1.2, 0.3
     period = 2 * np.pi / w
@@ -347,9 +351,9 @@ def test_duffing_period_doubling_cascade_in_the_published_windows():
 
     def orbit_at(gamma, guess, periods=1):
         flow = flow_at(gamma, periods)
-        orbit = periodic_orbit(flow, guess, np.ones(2), tol=1e-10)
+        orbit = periodic_orbit(flow, guess, np.ones(2), ShootingOptions(tol=1e-10))
         assert orbit.converged, (gamma, orbit.history)
-        return orbit.x, floquet_multipliers(flow, orbit.x, np.ones(2), k=2)
+        return orbit.x, floquet_multipliers(flow, orbit.x, np.ones(2), ShootingOptions(multipliers=2))
 
     x = np.array([1.0, 0.0])
     settle = flow_at(0.20)
@@ -370,3 +374,40 @@ def test_duffing_period_doubling_cascade_in_the_published_windows():
     assert stability(mu2) == "stable"
     y, mu4 = orbit_at(0.29, y, periods=2)
     assert bifurcation_type(mu4) == "period-doubling" and mu4[0].real < -1.0
+
+
+def test_orbit_options_are_checked_once_and_name_the_key():
+    import dataclasses
+
+    with pytest.raises(ValueError, match="ShootingOptions.tol"):
+        ShootingOptions(tol=0.0)
+    with pytest.raises(ValueError, match="ShootingOptions.multipliers"):
+        ShootingOptions(multipliers=2.5)
+    with pytest.raises(ValueError, match="ContinuationOptions.method: 'pseudo'; allowed: natural, arclength"):
+        ContinuationOptions(method="pseudo")
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        ShootingOptions().tol = 1.0
+
+
+def test_natural_and_arclength_continuation_share_one_interface():
+    """The linear forced oscillator along its forcing frequency, below its first resonance:
+    both methods return a Branch whose orbits are the closed-form response, stable, with no
+    fold and no stability change."""
+    A, b = _linear_oscillator()
+
+    def flow_at(x, w):
+        T = 2 * np.pi / w
+        P = np.linalg.solve(1j * w * np.eye(4) - A, b).real
+        return expm(A * T) @ (x - P) + P
+
+    problem = OrbitProblem(flow_at, lambda x, w: np.ones(4))
+    for method in ("natural", "arclength"):
+        options = ContinuationOptions(method=method, p_scale=0.1, ds=0.5, ds_max=1.0,
+                                      shooting=ShootingOptions(tol=1e-11, multipliers=4))
+        branch = continuation(problem, np.zeros(4), [0.3, 0.4, 0.5], options)
+        assert branch.folds == [] and branch.changes == []
+        assert len(branch.points) >= 3 and all(pt.converged for pt in branch.points)
+        for pt in branch.points:
+            P = np.linalg.solve(1j * pt.parameter * np.eye(4) - A, b).real
+            assert np.allclose(pt.x, P, atol=1e-9) and stability(pt.multipliers) == "stable"
+        assert branch.points[-1].parameter >= 0.5 - 1e-12

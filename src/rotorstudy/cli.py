@@ -144,7 +144,8 @@ def _cmd_orbit(args) -> int:
     import numpy as np
 
     from .solver import CaseError, build_system, load_case, run_operating_point
-    from .solver.shooting import engine_flow, engine_scale, floquet_multipliers, periodic_orbit, stability
+    from .orbits import ShootingOptions, floquet_multipliers, periodic_orbit, stability
+    from .solver.engine_orbits import engine_flow, engine_scale
 
     case = load_case(args.case)
     system = build_system(case, args.speed)
@@ -157,14 +158,15 @@ def _cmd_orbit(args) -> int:
         raise CaseError(str(exc)) from exc
     x0 = np.concatenate([state.q, state.v])
     scale = engine_scale(system, x0)
-    orbit = periodic_orbit(flow, x0, scale, tol=args.tol)
+    options = ShootingOptions(tol=args.tol, multipliers=args.k)
+    orbit = periodic_orbit(flow, x0, scale, options)
     rec = system.assembly.dofs.indices(record.dofs)
     ptp = float(np.ptp(record.q, axis=0).max())
     print(f"shooting over the forcing period ({steps} steps): {'converged' if orbit.converged else 'NOT converged'}, "
           f"residual {orbit.residual:.2g} after {orbit.newton_iterations} Newton updates, "
           f"{orbit.flow_evaluations} integrations; orbit - integration at the recorded nodes: "
           f"{np.abs(orbit.x[rec] - x0[rec]).max() / ptp:.2g} of the peak-to-peak")
-    mu = floquet_multipliers(flow, orbit.x, scale, k=args.k)
+    mu = floquet_multipliers(flow, orbit.x, scale, options)
     print(f"Floquet multipliers (largest {args.k}): " + ", ".join(f"{m:.4g}" for m in mu))
     print(f"|mu|max = {np.abs(mu).max():.4g}: {stability(mu)}")
     return 0 if orbit.converged else 1

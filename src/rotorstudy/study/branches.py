@@ -1,5 +1,5 @@
 """Periodic orbits of a case along speed by shooting, their stability and the located
-stability changes (:mod:`rotorstudy.solver.shooting`), as a dataset and a table."""
+stability changes (:mod:`rotorstudy.orbits` on :mod:`rotorstudy.solver.engine_orbits`), as a dataset and a table."""
 from __future__ import annotations
 
 import numpy as np
@@ -12,7 +12,7 @@ from ..solver.simulate import Record
 from .sweep import section_samples
 
 def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: float = 10.0, k: int = 6):
-    """The periodic orbits of a case along speed by shooting (:mod:`rotorstudy.solver.shooting`),
+    """The periodic orbits of a case along speed by shooting (:func:`rotorstudy.orbits.continuation`),
     with their stability and every stability change between grid speeds located to
     ``locate_tol`` rpm and typed.
 
@@ -21,17 +21,18 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
     shooting's convergence and residual, the multipliers' moduli and arguments, the verdict and
     the orbit's peak-to-peak at the recorded nodes; ``changes`` one dict per located change.
     """
-    from ..solver.shooting import (continue_orbits, engine_orbit_at, engine_shooter, orbit_record, stability,
-                                  stability_changes)
+    from ..orbits import ContinuationOptions, ShootingOptions, continuation, stability
+    from ..solver.engine_orbits import engine_problem, orbit_record
 
     case = case_from_dict(dict(case_doc, name=name), name)
     engine = load_engine(case.engine_path, overrides=case.engine_overrides())
     system = build_system(case, float(rpms[0]), engine=engine)
     _, state = run_operating_point(system)
     angles = state.angles.copy()
-    shoot = engine_shooter(case, angles, k=k, engine=engine)
-    points = continue_orbits(shoot, rpms, np.concatenate([state.q, state.v]))
-    changes = stability_changes(points, engine_orbit_at(case, angles, k=k, engine=engine), locate_tol)
+    options = ContinuationOptions(method="natural", locate_tol=locate_tol, shooting=ShootingOptions(multipliers=k))
+    branch = continuation(engine_problem(case, angles, engine=engine), np.concatenate([state.q, state.v]), rpms,
+                          options, name=case.name)
+    points, changes = branch.points, branch.changes
     nodes = list(case.record_nodes)
     dofs = [(nd, d) for nd in nodes for d in ("x", "y")]
     pp = np.full((len(rpms), len(nodes), 2), np.nan)
@@ -103,5 +104,5 @@ def write_bifurcation_table(path, rows: list, branch: xr.Dataset, study: str, lo
     grid = f" between grid speeds {abs(rpm[1] - rpm[0]):g} rpm apart" if len(rpm) > 1 else ""
     write_csv(path, rows, BIFURCATION_FIELDS,
               [f"stability changes of the periodic orbits of {study} (rpm of the reference spool), located to "
-               f"{locate_tol:g} rpm{grid}; rotorstudy.solver.shooting (Newton-GMRES shooting, Floquet multipliers)",
+               f"{locate_tol:g} rpm{grid}; rotorstudy.orbits (Newton-GMRES shooting, Floquet multipliers)",
                f"{int(branch['converged'].sum())} of {len(rpm)} orbits converged"])

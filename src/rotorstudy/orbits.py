@@ -1,27 +1,129 @@
-"""Periodic orbits by shooting, and their Floquet multipliers.
+"""Periodic orbits of a flow map by shooting, their Floquet multipliers, continuation along a
+parameter and the stability changes along a branch: the algorithms, apart from any engine.
 
-A periodic steady state of period ``T`` is a fixed point of the flow map over
-one period, ``Phi_T(x) = x``, with ``x`` the full state (displacements and
-velocities) at a Poincare section. :func:`periodic_orbit` solves
-``Phi_T(x) - x = 0`` by Newton's method with the linear systems solved by
-GMRES, matrix-free: the product of the monodromy matrix ``M = dPhi_T/dx`` with
-a vector is a directional difference of two integrations over one period.
-:func:`floquet_multipliers` gives the eigenvalues of ``M`` of largest modulus
-(ARPACK on the same products): the orbit is stable when all of them lie inside
-the unit circle; a real multiplier through +1 marks a fold, through -1 a period
-doubling, a complex pair a Neimark-Sacker bifurcation.
+A periodic steady state of period ``T`` is a fixed point of the flow map over one period,
+``Phi_T(x) = x``, with ``x`` the full state at a Poincare section. :func:`periodic_orbit` solves
+``Phi_T(x) - x = 0`` by Newton's method with the linear systems solved by GMRES, matrix-free: the
+product of the monodromy matrix ``M = dPhi_T/dx`` with a vector is a directional difference of
+two integrations over one period. :func:`floquet_multipliers` gives the eigenvalues of ``M`` of
+largest modulus (ARPACK on the same products): the orbit is stable when all of them lie inside
+the unit circle; a real multiplier through +1 marks a fold, through -1 a period doubling, a
+complex pair a Neimark-Sacker bifurcation.
 
-Both work on any flow map ``x -> Phi_T(x)`` (a NumPy function), scaled by a
-vector of typical magnitudes so that displacements (m) and velocities (m/s)
-weigh alike; :func:`engine_flow` is the flow map of an engine over its forcing
-period, integrated with the study's generalized-alpha step.
+The problem is an :class:`OrbitProblem` (the flow over one period at a parameter, and a scale of
+the state, so that displacements and velocities weigh alike); the algorithms take their options
+typed and checked once (:class:`ShootingOptions`, :class:`ContinuationOptions`), and
+:func:`continuation` runs natural-parameter or pseudo-arclength continuation behind one
+interface, returning a :class:`Branch` (its points, its folds, its stability changes). The
+engine's problem is :func:`rotorstudy.solver.engine_orbits.engine_problem`. NumPy and SciPy only.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 from scipy.sparse.linalg import LinearOperator, eigs, gmres
+
+
+def _positive(owner, name, value, integer=False):
+    if integer and (int(value) != value or value < 1):
+        raise ValueError(f"{owner}.{name}: {value!r}; allowed: a whole number >= 1")
+    if not value > 0:
+        raise ValueError(f"{owner}.{name}: {value!r}; allowed: a number > 0")
+
+
+@dataclass(frozen=True)
+class ShootingOptions:
+    """How an orbit is shot and its multipliers computed (checked once, here).
+
+    Parameters
+    ----------
+    tol : float
+        Converged when ``max |Phi_T(x) - x| / scale <= tol``.
+    max_newton : int
+        Newton updates at most.
+    fd_step : float
+        Length (scaled units) of the directional differences.
+    gmres_rtol, max_krylov : float, int
+        Relative tolerance and largest Krylov space of each linear solve.
+    multipliers : int
+        Floquet multipliers computed (of largest modulus).
+    eig_tol : float
+        ARPACK's tolerance on them.
+    """
+
+    tol: float = 1e-8
+    max_newton: int = 15
+    fd_step: float = 1e-6
+    gmres_rtol: float = 1e-3
+    max_krylov: int = 80
+    multipliers: int = 6
+    eig_tol: float = 1e-6
+
+    def __post_init__(self):
+        for name in ("tol", "fd_step", "gmres_rtol", "eig_tol"):
+            _positive("ShootingOptions", name, getattr(self, name))
+        for name in ("max_newton", "max_krylov", "multipliers"):
+            _positive("ShootingOptions", name, getattr(self, name), integer=True)
+
+
+CONTINUATION_METHODS = ("natural", "arclength")
+
+
+@dataclass(frozen=True)
+class ContinuationOptions:
+    """How a branch is followed along the parameter (checked once, here).
+
+    Parameters
+    ----------
+    method : str
+        ``natural`` (the orbit at each parameter of a grid, each from the last; stops converging
+        at a fold) or ``arclength`` (pseudo-arclength: passes folds and follows unstable parts).
+    locate, locate_tol : bool, float
+        Whether the stability changes between points are located, by bisection to
+        ``locate_tol`` (parameter units).
+    p_scale, ds, ds_max, max_points, corrector_newton :
+        Arclength only: the parameter's scale against the scaled state, the first and largest
+        step (scaled arclength), the most points, the corrector's Newton updates.
+    shooting : ShootingOptions
+        For every orbit and its multipliers.
+    """
+
+    method: str = "natural"
+    locate: bool = True
+    locate_tol: float = 10.0
+    p_scale: float = 1.0
+    ds: float = 0.5
+    ds_max: float = 2.0
+    max_points: int = 200
+    corrector_newton: int = 8
+    shooting: ShootingOptions = field(default_factory=ShootingOptions)
+
+    def __post_init__(self):
+        if self.method not in CONTINUATION_METHODS:
+            raise ValueError(f"ContinuationOptions.method: {self.method!r}; allowed: {', '.join(CONTINUATION_METHODS)}")
+        for name in ("locate_tol", "p_scale", "ds", "ds_max"):
+            _positive("ContinuationOptions", name, getattr(self, name))
+        for name in ("max_points", "corrector_newton"):
+            _positive("ContinuationOptions", name, getattr(self, name), integer=True)
+
+
+@dataclass(frozen=True)
+class OrbitProblem:
+    """Periodic orbits of a flow map along a parameter, apart from how they are found.
+
+    ``flow_at(x, p)``: the state one period after ``x`` at parameter ``p``; ``scale_at(x, p)``:
+    typical magnitudes of the state's components near ``x`` (the residuals and steps are
+    measured in these units).
+    """
+
+    flow_at: Callable
+    scale_at: Callable
+
+    def flow(self, p: float):
+        """The flow map at parameter ``p``."""
+        return lambda x: self.flow_at(x, p)
 
 
 @dataclass
@@ -96,8 +198,7 @@ def newton_update(phi, z, phi_z, fd_step, gmres_rtol, max_krylov):
     return dz, info
 
 
-def periodic_orbit(flow, x0, scale, tol=1e-6, max_newton=15, fd_step=1e-6, gmres_rtol=1e-3,
-                   max_krylov=80) -> PeriodicOrbit:
+def periodic_orbit(flow, x0, scale, options: ShootingOptions = ShootingOptions()) -> PeriodicOrbit:
     """Solve ``flow(x) = x`` from ``x0`` by Newton-GMRES (see the module docstring).
 
     Parameters
@@ -109,12 +210,9 @@ def periodic_orbit(flow, x0, scale, tol=1e-6, max_newton=15, fd_step=1e-6, gmres
     scale : ndarray
         Typical magnitude of each component; the residual and the steps are measured in
         these units.
-    tol : float
-        Converged when ``max |Phi_T(x) - x| / scale <= tol``.
-    fd_step : float
-        Length (scaled units) of the directional differences.
-    gmres_rtol, max_krylov :
-        Relative tolerance and largest Krylov space of each linear solve.
+    options : ShootingOptions
+        Converged when ``max |Phi_T(x) - x| / scale <= options.tol``; the Newton updates, the
+        directional differences and the linear solves as it says.
 
     Returns
     -------
@@ -132,27 +230,29 @@ def periodic_orbit(flow, x0, scale, tol=1e-6, max_newton=15, fd_step=1e-6, gmres
     phi_z, res = evaluate(z)
     history = [res]
     it = 0
-    while res > tol and it < max_newton:
-        dz, _ = newton_update(phi, z, phi_z, fd_step, gmres_rtol, max_krylov)
+    while res > options.tol and it < options.max_newton:
+        dz, _ = newton_update(phi, z, phi_z, options.fd_step, options.gmres_rtol, options.max_krylov)
         z, phi_z, res = _damped_update(evaluate, z, dz, res)
         history.append(res)
         it += 1
-    return PeriodicOrbit(x=z * phi.scale, residual=res, converged=res <= tol, newton_iterations=it,
+    return PeriodicOrbit(x=z * phi.scale, residual=res, converged=res <= options.tol, newton_iterations=it,
                          flow_evaluations=phi.calls, history=history)
 
 
-def floquet_multipliers(flow, x, scale, k=6, fd_step=1e-6, tol=1e-6) -> np.ndarray:
-    """The ``k`` Floquet multipliers of largest modulus of the periodic orbit through ``x``
-    (eigenvalues of the monodromy matrix, matrix-free ARPACK), largest modulus first."""
+def floquet_multipliers(flow, x, scale, options: ShootingOptions = ShootingOptions()) -> np.ndarray:
+    """The ``options.multipliers`` Floquet multipliers of largest modulus of the periodic orbit
+    through ``x`` (eigenvalues of the monodromy matrix, matrix-free ARPACK to
+    ``options.eig_tol``), largest modulus first."""
+    k = options.multipliers
     phi = _Counted(flow, scale)
     z = np.asarray(x, float) / phi.scale
-    M = _monodromy_operator(phi, z, phi(z), fd_step)
+    M = _monodromy_operator(phi, z, phi(z), options.fd_step)
     n = len(z)
     if k >= n - 1:  # ARPACK needs k < n - 1: build the matrix column by column instead
         dense = np.column_stack([M.matvec(e) for e in np.eye(n)])
         mu = np.linalg.eigvals(dense)
     else:
-        mu = eigs(M, k=k, which="LM", tol=tol, return_eigenvectors=False, v0=np.ones(n) / np.sqrt(n))
+        mu = eigs(M, k=k, which="LM", tol=options.eig_tol, return_eigenvectors=False, v0=np.ones(n) / np.sqrt(n))
     return mu[np.argsort(-np.abs(mu))]
 
 
@@ -163,81 +263,6 @@ def stability(multipliers, margin=1e-3) -> str:
     return "stable" if m < 1.0 - margin else ("unstable" if m > 1.0 + margin else "marginal")
 
 
-def forcing_period_steps(system) -> int:
-    """Time steps of one forcing period of ``system`` (ValueError if it has none, or if it is
-    not a whole number of steps)."""
-    t_f = system.forcing_period()
-    if t_f is None:
-        raise ValueError(f"{system.describe()}: the forcing has no common period; a periodic orbit does not exist")
-    steps = float(t_f) * system.steps_per_revolution
-    if abs(steps - round(steps)) > 1e-9:
-        raise ValueError(f"{system.describe()}: a forcing period of {t_f} revolutions is not a whole number of "
-                         f"steps at {system.steps_per_revolution} per revolution")
-    return int(round(steps))
-
-
-def _section_state(system, x, angles):
-    """The integrator's state at a section: ``x = (q, v)``, the spools at ``angles``, and the
-    acceleration of the equation of motion there."""
-    from .simulate import State
-
-    n = system.n
-    q, v = x[:n].copy(), x[n:].copy()
-    return State(0.0, q, v, system.acceleration(q, v, angles), np.asarray(angles, float).copy())
-
-
-def engine_flow(system, angles, newton_tol=1e-13):
-    """The flow map of ``system`` over its forcing period from a section where the spools are
-    at ``angles`` (rad): ``x = (q, v) -> (q, v)`` one forcing period later, integrated with the
-    study's generalized-alpha step from the consistent acceleration.
-
-    Returns ``(flow, steps)``; the Newton tolerance of the link solve is tightened to
-    ``newton_tol`` (m) inside ``flow`` so that its differences are not the solver's noise.
-    """
-    from .simulate import advance
-
-    steps = forcing_period_steps(system)
-    angles = np.asarray(angles, float).copy()
-
-    def flow(x):
-        st = _section_state(system, x, angles)
-        advance(system, st, steps, newton_tol=newton_tol)
-        return np.concatenate([st.q, st.v])
-
-    return flow, steps
-
-
-def engine_flow_at(case, angles, engine=None, newton_tol=1e-13):
-    """``flow_at(x, rpm)``: :func:`engine_flow` of the case at any reference speed, for
-    :func:`arclength_orbits` (systems are built once per speed met, sharing the speed-independent
-    parts; the last few are kept)."""
-    from .system import build_system
-
-    cache: dict = {}
-
-    def flow_at(x, rpm):
-        key = float(rpm)
-        if key not in cache:
-            like = next(iter(cache.values()))[0] if cache else None
-            system = build_system(case, key, engine=engine, like=like)
-            if len(cache) >= 8:
-                cache.pop(next(iter(cache)))
-            cache[key] = (system, engine_flow(system, angles, newton_tol)[0])
-        return cache[key][1](x)
-
-    return flow_at
-
-
-def orbit_record(system, angles, x, dofs, velocities: bool = False):
-    """The displacements ``dofs`` (``(node, direction)`` pairs) at every step of one forcing
-    period of the orbit through ``x`` at the section where the spools are at ``angles``:
-    shape (steps, len(dofs)); with ``velocities``, ``(q, v)``."""
-    from .simulate import advance
-
-    q, v, *_ = advance(system, _section_state(system, x, angles), forcing_period_steps(system), dofs)
-    return (q, v) if velocities else q
-
-
 def bifurcation_type(multipliers) -> str:
     """The kind of stability change a multiplier of largest modulus at (or just past) the unit
     circle marks: ``fold`` (real, +1), ``period-doubling`` (real, -1) or ``Neimark-Sacker``
@@ -246,6 +271,30 @@ def bifurcation_type(multipliers) -> str:
     if abs(mu.imag) > 1e-6 * abs(mu):
         return "Neimark-Sacker"
     return "fold" if mu.real > 0 else "period-doubling"
+
+
+def shoot(problem: OrbitProblem, p: float, guess, options: ShootingOptions = ShootingOptions()):
+    """The orbit of ``problem`` at ``p`` from ``guess`` and its multipliers (NaN where shooting
+    failed): ``(PeriodicOrbit, multipliers)``."""
+    flow = problem.flow(float(p))
+    scale = problem.scale_at(np.asarray(guess, float), float(p))
+    orbit = periodic_orbit(flow, guess, scale, options)
+    if orbit.converged:
+        return orbit, floquet_multipliers(flow, orbit.x, scale, options)
+    return orbit, np.full(options.multipliers, np.nan + 0j)
+
+
+def orbit_at(problem: OrbitProblem, options: ShootingOptions = ShootingOptions(), name: str = "the problem"):
+    """``orbit_at(p, x_guess) -> (x, multipliers)`` for :func:`locate_stability_change`, raising
+    ValueError where shooting does not converge."""
+
+    def at(p, x_guess):
+        orbit, mu = shoot(problem, p, x_guess, options)
+        if not orbit.converged:
+            raise ValueError(f"{name} at {p:g}: shooting did not converge (residual {orbit.residual:.3g})")
+        return orbit.x, mu
+
+    return at
 
 
 def locate_stability_change(orbit_at, lo, hi, tol, x_lo=None):
@@ -274,20 +323,6 @@ def locate_stability_change(orbit_at, lo, hi, tol, x_lo=None):
                 multipliers_low=mu_lo, multipliers_high=mu_hi)
 
 
-def engine_orbit_at(case, angles, tol=1e-8, k=6, engine=None):
-    """``orbit_at(rpm, x_guess) -> (x, multipliers)`` for :func:`locate_stability_change`: the
-    engine's periodic orbit at ``rpm`` through the section where the spools are at ``angles``."""
-    shoot = engine_shooter(case, angles, tol=tol, k=k, engine=engine)
-
-    def orbit_at(rpm, x_guess):
-        orbit, mu = shoot(rpm, x_guess)
-        if not orbit.converged:
-            raise ValueError(f"{case.name} at {rpm:g} rpm: shooting did not converge (residual {orbit.residual:.3g})")
-        return orbit.x, mu
-
-    return orbit_at
-
-
 @dataclass
 class BranchPoint:
     """One orbit of a branch: the parameter, the orbit (``None`` where shooting failed), its
@@ -301,16 +336,13 @@ class BranchPoint:
     flow_evaluations: int
 
 
-def continue_orbits(shoot, parameters, x0) -> list:
+def _natural(problem, parameters, x0, options) -> list:
     """Natural-parameter continuation: the orbit at each parameter in turn, each shot from the
-    last converged one (``x0`` for the first). ``shoot(p, guess) -> (PeriodicOrbit, multipliers)``.
-
-    A fold, where the branch turns back, is where this stops converging; :func:`arclength_orbits`
-    passes it.
-    """
+    last converged one (``x0`` for the first). A fold, where the branch turns back, is where
+    this stops converging; the arclength method passes it."""
     out, guess = [], np.asarray(x0, float)
     for p in parameters:
-        orbit, mu = shoot(float(p), guess)
+        orbit, mu = shoot(problem, float(p), guess, options.shooting)
         out.append(BranchPoint(float(p), orbit.x if orbit.converged else None, mu, orbit.converged,
                                orbit.residual, orbit.flow_evaluations))
         if orbit.converged:
@@ -347,11 +379,10 @@ def _arclength_corrector(flow_at, y, p_scale, scale, tangent, y_pred, tol, fd_st
     return norm <= tol, max_newton, y, norm
 
 
-def arclength_orbits(flow_at, x0, p0, scale, p_scale, p_range, ds=0.5, ds_max=2.0, max_points=200, tol=1e-8,
-                     k=6, fd_step=1e-6, gmres_rtol=1e-3, max_newton=8):
-    """Pseudo-arclength continuation of the periodic orbits of ``flow_at(x, p)`` (the state one
-    period later at parameter ``p``) from an orbit near ``x0`` at ``p0``, until the parameter leaves
-    ``p_range`` or ``max_points`` orbits are found.
+def _arclength(problem, x0, p0, p_range, options):
+    """Pseudo-arclength continuation of the periodic orbits of ``problem`` from an orbit near
+    ``x0`` at ``p0``, until the parameter leaves ``p_range`` or ``options.max_points`` orbits are
+    found; the state's scale is the problem's at the start, the parameter's ``options.p_scale``.
 
     The unknowns are the scaled state and parameter ``y = (x / scale, p / p_scale)``; each new
     orbit is predicted along the secant of the last two, ``ds`` further on (scaled arclength),
@@ -360,19 +391,18 @@ def arclength_orbits(flow_at, x0, p0, scale, p_scale, p_range, ds=0.5, ds_max=2.
     unstable parts. The step grows by 1.3 after an easy correction (at most ``ds_max``) and is
     halved after a failed one. The first step is natural in the parameter (towards larger ``p``).
 
-    Returns
-    -------
-    (points, folds)
-        ``points``: :class:`BranchPoint` along the branch in arclength order; ``folds``: the
-        parameters where the branch turns (the parameter component of the secant changes sign),
-        each the vertex of the parabola through the three orbits around it.
+    Returns ``(points, folds)``: :class:`BranchPoint` along the branch in arclength order, and
+    the parameters where the branch turns (the parameter component of the secant changes sign),
+    each the vertex of the parabola through the three orbits around it.
     """
-    first = periodic_orbit(lambda x: flow_at(x, p0), x0, scale, tol=tol, fd_step=fd_step, gmres_rtol=gmres_rtol)
+    sh, flow_at = options.shooting, problem.flow_at
+    scale, p_scale = problem.scale_at(np.asarray(x0, float), p0), options.p_scale
+    ds, ds_max = options.ds, options.ds_max
+    first = periodic_orbit(lambda x: flow_at(x, p0), x0, scale, sh)
     if not first.converged:
         raise ValueError(f"shooting did not converge at the start p = {p0:g} (residual {first.residual:.3g})")
     p1 = p0 + ds * p_scale * 0.5
-    second = periodic_orbit(lambda x: flow_at(x, p1), first.x, scale, tol=tol, fd_step=fd_step,
-                            gmres_rtol=gmres_rtol)
+    second = periodic_orbit(lambda x: flow_at(x, p1), first.x, scale, sh)
     if not second.converged:
         raise ValueError(f"shooting did not converge at p = {p1:g} (residual {second.residual:.3g})")
     ys = [np.concatenate([first.x / scale, [p0 / p_scale]]), np.concatenate([second.x / scale, [p1 / p_scale]])]
@@ -380,17 +410,17 @@ def arclength_orbits(flow_at, x0, p0, scale, p_scale, p_range, ds=0.5, ds_max=2.
     def point(y, residual):
         p = float(y[-1] * p_scale)
         x = y[:-1] * scale
-        mu = floquet_multipliers(lambda xx: flow_at(xx, p), x, scale, k=k, fd_step=fd_step)
+        mu = floquet_multipliers(lambda xx: flow_at(xx, p), x, scale, sh)
         return BranchPoint(p, x, mu, True, residual, 0)
 
     points = [point(ys[0], first.residual), point(ys[1], second.residual)]
     step = ds
-    while len(points) < max_points:
+    while len(points) < options.max_points:
         secant = ys[-1] - ys[-2]
         tangent = secant / np.linalg.norm(secant)
         y_pred = ys[-1] + step * tangent
-        ok, iters, y, res = _arclength_corrector(flow_at, y_pred, p_scale, scale, tangent, y_pred, tol, fd_step,
-                                                 gmres_rtol, max_newton)
+        ok, iters, y, res = _arclength_corrector(flow_at, y_pred, p_scale, scale, tangent, y_pred, sh.tol, sh.fd_step,
+                                                 sh.gmres_rtol, options.corrector_newton)
         if not ok:
             step *= 0.5
             if step < 1e-3 * ds:
@@ -415,7 +445,7 @@ def arclength_orbits(flow_at, x0, p0, scale, p_scale, p_range, ds=0.5, ds_max=2.
     return points, folds
 
 
-def stability_changes(points, orbit_at, tol) -> list:
+def stability_changes(points, orbit_at, tol: float) -> list:
     """Every stability change between consecutive converged points of a branch, located by
     :func:`locate_stability_change` to ``tol`` (dicts as it returns). Where shooting fails
     inside the interval the change is kept unresolved: the interval is the points' own, the
@@ -436,33 +466,36 @@ def stability_changes(points, orbit_at, tol) -> list:
     return found
 
 
-def engine_shooter(case, angles, tol=1e-8, k=6, engine=None):
-    """``shoot(rpm, guess) -> (PeriodicOrbit, multipliers)`` of the engine through the section
-    where the spools are at ``angles`` (multipliers NaN where shooting failed)."""
-    from .system import build_system
+@dataclass
+class Branch:
+    """A branch of periodic orbits: its points in continuation order, the parameters where it
+    turns (folds; arclength continuation only) and its stability changes, each located and typed
+    (:func:`stability_changes`)."""
 
-    cache = {}
-
-    def shoot(rpm, guess):
-        system = build_system(case, float(rpm), engine=engine, like=cache.get("system"))
-        cache["system"] = system
-        flow, _ = engine_flow(system, angles)
-        scale = engine_scale(system, guess)
-        orbit = periodic_orbit(flow, guess, scale, tol=tol)
-        mu = floquet_multipliers(flow, orbit.x, scale, k=k) if orbit.converged else np.full(k, np.nan + 0j)
-        return orbit, mu
-
-    return shoot
+    points: list
+    folds: list
+    changes: list
 
 
-def engine_scale(system, x) -> np.ndarray:
-    """A scale for engine states: the largest displacement magnitude of ``x`` for every
-    displacement, and that over the reference spool's angular speed for every velocity."""
-    n = system.n
-    d = max(float(np.max(np.abs(x[:n]))), 1e-12)
-    return np.concatenate([np.full(n, d), np.full(n, d * system.reference_omega)])
+def continuation(problem: OrbitProblem, x0, parameters, options: ContinuationOptions = ContinuationOptions(),
+                 name: str = "the problem") -> Branch:
+    """Follow the periodic orbits of ``problem`` from near ``x0`` at ``parameters[0]``.
+
+    ``natural``: the orbit at every parameter of ``parameters`` in turn; ``arclength``: from
+    ``parameters[0]`` until the parameter leaves ``[min(parameters), max(parameters)]``. Either
+    way the stability changes between consecutive converged points are located to
+    ``options.locate_tol`` and typed (unless ``options.locate`` is off).
+    """
+    parameters = np.asarray(parameters, float)
+    if options.method == "natural":
+        points, folds = _natural(problem, parameters, x0, options), []
+    else:
+        points, folds = _arclength(problem, x0, float(parameters[0]), (parameters.min(), parameters.max()), options)
+    changes = (stability_changes(points, orbit_at(problem, options.shooting, name), options.locate_tol)
+               if options.locate else [])
+    return Branch(points, folds, changes)
 
 
-__all__ = ["PeriodicOrbit", "BranchPoint", "periodic_orbit", "floquet_multipliers", "stability", "bifurcation_type",
-           "locate_stability_change", "continue_orbits", "arclength_orbits", "stability_changes", "engine_flow",
-           "engine_flow_at", "engine_shooter", "engine_orbit_at", "engine_scale", "forcing_period_steps", "orbit_record", "newton_update"]
+__all__ = ["ShootingOptions", "ContinuationOptions", "OrbitProblem", "PeriodicOrbit", "BranchPoint", "Branch",
+           "periodic_orbit", "floquet_multipliers", "stability", "bifurcation_type", "shoot", "orbit_at",
+           "locate_stability_change", "stability_changes", "continuation", "newton_update"]
