@@ -142,84 +142,8 @@ properties:
         cx: {$ref: "#/$defs/nonnegative"}
         cy: {$ref: "#/$defs/nonnegative"}
         source: {$ref: "#/$defs/source"}
-  bearings:
-    type: array
-    items:
-      type: object
-      additionalProperties: false
-      required: [name, rotor, ring, n_rolling, c_b, clearance, r_inner, r_outer, exponent, linear_stiffness, source]
-      properties:
-        name: {type: string}
-        rotor: {$ref: "#/$defs/node"}
-        ring: {$ref: "#/$defs/node"}
-        n_rolling: {type: integer, minimum: 1}
-        c_b: {$ref: "#/$defs/positive"}
-        clearance: {$ref: "#/$defs/nonnegative"}
-        r_inner: {$ref: "#/$defs/positive"}
-        r_outer: {$ref: "#/$defs/positive"}
-        exponent: {type: number, minimum: 1, maximum: 2}
-        linear_stiffness: {$ref: "#/$defs/positive"}
-        source: {$ref: "#/$defs/source"}
-  sfds:
-    type: array
-    items:
-      type: object
-      additionalProperties: false
-      required: [name, ring, housing, mu, radius, length, clearance, source]
-      properties:
-        name: {type: string}
-        ring: {$ref: "#/$defs/node"}
-        housing: {$ref: "#/$defs/node"}
-        mu: {$ref: "#/$defs/positive"}
-        radius: {$ref: "#/$defs/positive"}
-        length: {$ref: "#/$defs/positive"}
-        clearance: {$ref: "#/$defs/positive"}
-        source: {$ref: "#/$defs/source"}
-  rubs:
-    type: array
-    items:
-      type: object
-      additionalProperties: false
-      required: [name, disk, casing, n_blades, k_c, friction, gap, depth, angle_deg, half_width_deg, source]
-      properties:
-        name: {type: string}
-        disk: {$ref: "#/$defs/node"}
-        casing: {$ref: "#/$defs/node"}
-        n_blades: {type: integer, minimum: 1}
-        k_c: {$ref: "#/$defs/positive"}
-        friction: {$ref: "#/$defs/nonnegative"}
-        gap: {$ref: "#/$defs/positive"}  # the force needs a gap: rub_force refuses 0
-        depth: {$ref: "#/$defs/nonnegative"}
-        angle_deg: {type: number}
-        half_width_deg: {type: number, exclusiveMinimum: 0, maximum: 180}
-        source: {$ref: "#/$defs/source"}
-  linear_bearings:
-    type: array
-    items:
-      type: object
-      additionalProperties: false
-      required: [name, nodes, kxx, kxy, kyx, kyy, cxx, cxy, cyx, cyy, source]
-      properties:
-        name: {type: string}
-        nodes:
-          type: array
-          minItems: 2
-          maxItems: 2
-          items:
-            anyOf:
-              - {$ref: "#/$defs/node"}
-              - {const: ground}
-        spool: {type: string}
-        rpm: {type: array, minItems: 1, items: {type: number, minimum: 0}}
-        kxx: {$ref: "#/$defs/coefficients"}
-        kxy: {$ref: "#/$defs/coefficients"}
-        kyx: {$ref: "#/$defs/coefficients"}
-        kyy: {$ref: "#/$defs/coefficients"}
-        cxx: {$ref: "#/$defs/coefficients"}
-        cxy: {$ref: "#/$defs/coefficients"}
-        cyx: {$ref: "#/$defs/coefficients"}
-        cyy: {$ref: "#/$defs/coefficients"}
-        source: {$ref: "#/$defs/source"}
+  # bearings, sfds, rubs, linear_bearings: one section per link kind, its entry schema in
+  # rotorstudy/forces/kinds/<kind>.py (ENTRY_SCHEMA), added by rotorstudy.engine.model
   calibration:
     type: object
     additionalProperties: false

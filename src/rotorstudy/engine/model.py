@@ -20,6 +20,7 @@ import yaml
 
 from ..yamlio import load_yaml, validate_against_schema
 
+from ..forces import kinds as _kinds
 from .elements import BeamElement, Disk, PointMass, Spring
 
 
@@ -28,90 +29,11 @@ class EngineError(ValueError):
 
 
 def _schema() -> dict:
-    text = resources.files("rotorstudy.engine").joinpath("engine.schema.yaml").read_text()
-    return load_yaml(text)
-
-
-@dataclass
-class BearingLink:
-    """Rolling bearing between a rotor node and its outer ring (SI units)."""
-
-    name: str
-    rotor: int
-    ring: int
-    spool: str
-    n_rolling: int
-    c_b: float
-    clearance: float
-    r_inner: float
-    r_outer: float
-    exponent: float
-    linear_stiffness: float
-
-    @property
-    def cage_ratio(self) -> float:
-        """Cage speed over shaft speed, ``R_i / (R_o + R_i)`` (eq 5)."""
-        return self.r_inner / (self.r_outer + self.r_inner)
-
-    @property
-    def vc_order(self) -> float:
-        """Varying-compliance order ``B_n = N_b R_i / (R_o + R_i)`` (eq 30)."""
-        return self.n_rolling * self.cage_ratio
-
-
-@dataclass
-class SFDLink:
-    """Squeeze-film damper between an outer ring and the housing (SI units)."""
-
-    name: str
-    ring: int
-    housing: int
-    mu: float
-    radius: float
-    length: float
-    clearance: float
-
-
-@dataclass
-class RubLink:
-    """Blade-casing rub between a bladed disk node and a casing node (SI, radians)."""
-
-    name: str
-    disk: int
-    casing: int
-    spool: str
-    n_blades: int
-    k_c: float
-    friction: float
-    gap: float
-    depth: float
-    angle: float
-    half_width: float
-
-
-@dataclass
-class LinearBearingLink:
-    """Linear bearing or seal between two nodes (or a node and ground): ``f = -(K r + C rd)`` on
-    the first, with ``K`` (N/m) and ``C`` (N s/m) tabulated against the speed of ``spool`` (rpm)
-    and interpolated linearly between the table's speeds."""
-
-    name: str
-    node_a: int
-    node_b: int | None  # None: ground
-    spool: str
-    rpm: np.ndarray  # (n,), increasing
-    stiffness: np.ndarray  # (n, 2, 2)
-    damping: np.ndarray  # (n, 2, 2)
-
-    def coefficients_at(self, rpm: float) -> tuple:
-        """``(K, C)`` at ``rpm`` of its spool (inside the table's range)."""
-        k = np.array([[np.interp(rpm, self.rpm, self.stiffness[:, i, j]) for j in range(2)] for i in range(2)])
-        c = np.array([[np.interp(rpm, self.rpm, self.damping[:, i, j]) for j in range(2)] for i in range(2)])
-        return k, c
-
-
-#: the coefficient keys of a linear bearing's table, row by row of K then C
-LINEAR_BEARING_COEFFICIENTS = ("kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy")
+    """engine.schema.yaml with a section per link kind, each kind's ``ENTRY_SCHEMA``."""
+    schema = load_yaml(resources.files("rotorstudy.engine").joinpath("engine.schema.yaml").read_text())
+    for k in _kinds.KINDS:
+        schema["properties"][k.SECTION] = {"type": "array", "items": k.ENTRY_SCHEMA}
+    return schema
 
 
 @dataclass
@@ -138,15 +60,28 @@ class Engine:
     point_masses: list
     point_mass_names: dict
     springs: list
-    bearings: list
-    sfds: list
-    rubs: list
-    linear_bearings: list
+    links: dict  # engine-file section of each link kind (rotorstudy.forces.kinds) -> its entries
     gravity: float
     gravity_direction: tuple
     node_z: dict
     node_component: dict
     document: dict = field(repr=False)
+
+    @property
+    def bearings(self) -> list:
+        return self.links.get("bearings", [])
+
+    @property
+    def sfds(self) -> list:
+        return self.links.get("sfds", [])
+
+    @property
+    def rubs(self) -> list:
+        return self.links.get("rubs", [])
+
+    @property
+    def linear_bearings(self) -> list:
+        return self.links.get("linear_bearings", [])
 
     @property
     def beam_nodes(self) -> list:
@@ -228,7 +163,7 @@ def apply_overrides(doc: dict, overrides: dict, filename: str) -> dict:
 
 def _check_sources(doc: dict, filename: str) -> None:
     """Every entry with numbers must say where they come from."""
-    sections = ["disks", "point_masses", "springs", "bearings", "sfds", "rubs", "linear_bearings"]
+    sections = ["disks", "point_masses", "springs", *(k.SECTION for k in _kinds.KINDS)]
     for sec in sections:
         for i, it in enumerate(doc.get(sec, []) or []):
             _check_entry_source(it, f"{sec}[{i}]", filename)
@@ -458,97 +393,6 @@ def _springs(doc: dict, reg: _Registry) -> list:
     return springs
 
 
-def _bearings(doc: dict, reg: _Registry) -> list:
-    bearings = []
-    for key, b in reg.entries(doc, "bearings"):
-        reg.need_beam_node(b["rotor"], f"{key}.rotor")
-        reg.need_node(b["ring"], f"{key}.ring")
-        if b["ring"] == b["rotor"]:
-            reg.fail(f"{key}.ring", f"node {b['ring']} is also the bearing's rotor node; "
-                                    "allowed: the outer ring's own node")
-        spool = reg.spool_of(b["rotor"])
-        if spool is None:
-            reg.fail(f"{key}.rotor", f"node {b['rotor']} is not on a spinning component")
-        if b["r_outer"] <= b["r_inner"]:
-            reg.fail(f"{key}.r_outer", f"{b['r_outer']} m; allowed: > r_inner ({b['r_inner']} m)")
-        bearings.append(BearingLink(
-            name=b["name"], rotor=b["rotor"], ring=b["ring"], spool=spool,
-            n_rolling=int(b["n_rolling"]), c_b=float(b["c_b"]), clearance=float(b["clearance"]),
-            r_inner=float(b["r_inner"]), r_outer=float(b["r_outer"]), exponent=float(b["exponent"]),
-            linear_stiffness=float(b["linear_stiffness"])))
-        reg.edges.append((b["rotor"], b["ring"]))
-    return bearings
-
-
-def _sfds(doc: dict, reg: _Registry) -> list:
-    sfds = []
-    for key, f in reg.entries(doc, "sfds"):
-        reg.need_node(f["ring"], f"{key}.ring")
-        reg.need_node(f["housing"], f"{key}.housing")
-        if f["ring"] == f["housing"]:
-            reg.fail(f"{key}.housing", f"node {f['housing']} is also the SFD's ring node; "
-                                       "allowed: a node of the housing, not the ring")
-        sfds.append(SFDLink(name=f["name"], ring=f["ring"], housing=f["housing"], mu=float(f["mu"]),
-                            radius=float(f["radius"]), length=float(f["length"]), clearance=float(f["clearance"])))
-        reg.edges.append((f["ring"], f["housing"]))
-    return sfds
-
-
-def _rubs(doc: dict, reg: _Registry) -> list:
-    """Rubs hold nothing at rest (an intermittent contact): no edge for the connectivity check."""
-    rubs = []
-    for key, r in reg.entries(doc, "rubs"):
-        reg.need_beam_node(r["disk"], f"{key}.disk")
-        reg.need_beam_node(r["casing"], f"{key}.casing")
-        if reg.node_component[r["casing"]] is reg.node_component[r["disk"]]:
-            reg.fail(f"{key}.casing", f"node {r['casing']} is on the disk's own component "
-                                      f"{reg.node_component[r['disk']].name}; allowed: a node of a casing component")
-        spool = reg.spool_of(r["disk"])
-        if spool is None:
-            reg.fail(f"{key}.disk", f"node {r['disk']} is not on a spinning component")
-        rubs.append(RubLink(
-            name=r["name"], disk=r["disk"], casing=r["casing"], spool=spool,
-            n_blades=int(r["n_blades"]), k_c=float(r["k_c"]), friction=float(r["friction"]),
-            gap=float(r["gap"]), depth=float(r["depth"]), angle=np.deg2rad(float(r["angle_deg"])),
-            half_width=np.deg2rad(float(r["half_width_deg"]))))
-    return rubs
-
-
-def _linear_bearings(doc: dict, reg: _Registry) -> list:
-    """The linear bearings: coefficients tabulated against the speed of a spool (``rpm`` and a
-    list per coefficient), or constant (no ``rpm``, a number per coefficient)."""
-    out = []
-    for key, lb in reg.entries(doc, "linear_bearings"):
-        a, b = reg.two_ends(lb["nodes"], key)
-        spool = lb.get("spool") or reg.spool_of(a) or (reg.spool_of(b) if b is not None else None)
-        constant = "rpm" not in lb
-        if constant:
-            spool = spool or next(iter(reg.spools))  # the speed does not matter
-            for c in LINEAR_BEARING_COEFFICIENTS:
-                if not isinstance(lb[c], (int, float)):
-                    reg.fail(f"{key}.{c}", "a list without rpm; allowed: a number (constant coefficients), or "
-                                           "a list per speed of an rpm table")
-            rpm = np.array([0.0, np.inf])
-            values = [[lb[c], lb[c]] for c in LINEAR_BEARING_COEFFICIENTS]
-        else:
-            if spool not in reg.spools:
-                reg.fail(f"{key}.spool", f"{spool!r}; allowed: one of {', '.join(reg.spools)} "
-                                         "(the spool whose speed the table is in; needed when neither node spins)")
-            rpm = np.asarray(lb["rpm"], float)
-            if np.any(np.diff(rpm) <= 0):
-                reg.fail(f"{key}.rpm", f"{rpm.tolist()}; allowed: increasing speeds")
-            values = []
-            for c in LINEAR_BEARING_COEFFICIENTS:
-                v = lb[c] if isinstance(lb[c], list) else [lb[c]]
-                if len(v) != len(rpm):
-                    reg.fail(f"{key}.{c}", f"{len(v)} values; allowed: one per speed of rpm ({len(rpm)})")
-                values.append(v)
-        table = np.array(values, float).T.reshape(len(rpm), 2, 2, 2)
-        out.append(LinearBearingLink(name=lb["name"], node_a=a, node_b=b, spool=spool, rpm=rpm,
-                                     stiffness=table[:, 0], damping=table[:, 1]))
-    return out
-
-
 def build_engine(doc: dict, filename: str = "<engine>", sha256: str = "", check_physical: bool = True) -> Engine:
     """Validate an engine document (already parsed) and build its elements, section by section
     over one node registry (:class:`_Registry`).
@@ -564,10 +408,8 @@ def build_engine(doc: dict, filename: str = "<engine>", sha256: str = "", check_
     disks = _disks(doc, reg)
     point_masses, pm_names = _point_masses(doc, reg)
     springs = _springs(doc, reg)
-    bearings = _bearings(doc, reg)
-    sfds = _sfds(doc, reg)
-    rubs = _rubs(doc, reg)
-    linear_bearings = _linear_bearings(doc, reg)
+    links = {k.SECTION: [k.parse(entry, key, reg) for key, entry in reg.entries(doc, k.SECTION)] for k in _kinds.KINDS}
+    bearings = links.get("bearings", [])
     edges = [(a, "ground" if b is None else b) for a, b in reg.edges]
     _check_connected(components, point_masses, pm_names, edges, filename)
     problems = [m for m in physical_margins(components, bearings, _component_index(doc)) if m.margin < 0]
@@ -583,7 +425,7 @@ def build_engine(doc: dict, filename: str = "<engine>", sha256: str = "", check_
     return Engine(
         name=doc["name"], path=filename, sha256=sha256, spools=reg.spools, components=components,
         disks=disks, point_masses=point_masses, point_mass_names=pm_names, springs=springs,
-        bearings=bearings, sfds=sfds, rubs=rubs, linear_bearings=linear_bearings, gravity=float(grav["g"]),
+        links=links, gravity=float(grav["g"]),
         gravity_direction=(direction[0] / norm, direction[1] / norm), node_z=reg.node_z,
         node_component=reg.node_component, document=doc,
     )

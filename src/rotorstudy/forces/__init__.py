@@ -1,8 +1,8 @@
 """Link forces: rolling bearing, squeeze-film damper, blade-casing rub, linear bearing/seal.
 
-One module per link kind (:mod:`.bearing`, :mod:`.sfd`, :mod:`.rub`, :mod:`.linear_bearing`),
-each with its parameter layout, link-table row, Numba kernels, checked public function and
-readable reference twin; :mod:`.links` evaluates a whole link table for the integrator and
+Per link kind, :mod:`.kinds` holds its engine entry, parameter layout and link-table row (NumPy
+only) and a module here (:mod:`.bearing`, :mod:`.sfd`, :mod:`.rub`, :mod:`.linear_bearing`) its
+Numba kernels, checked public function and readable reference twin; :mod:`.links` evaluates a whole link table for the integrator and
 :mod:`.common` holds what the kinds share. The public functions take scalars in SI units
 (angles in radians), check their input and return ``(fx, fy)``: the force on the *first* body
 of the relative coordinate; the second body receives the opposite force.
@@ -11,11 +11,26 @@ from __future__ import annotations
 
 import math
 
-from .bearing import bearing_force, bearing_force_reference, bearing_kernel
-from .common import ForceInputError, cos_sin
-from .linear_bearing import linear_bearing_force, linear_bearing_force_reference
-from .rub import rub_force, rub_force_reference, rub_kernel
-from .sfd import half_film_integrals, sfd_force, sfd_force_reference, sfd_kernel, sommerfeld_integrals
+from importlib import import_module
+
+# the kernels are imported on first use (PEP 562), so that :mod:`.kinds` (the engine reader's)
+# imports no Numba
+_WHERE = {
+    "bearing_force": "bearing", "bearing_force_reference": "bearing", "bearing_kernel": "bearing",
+    "ForceInputError": "common", "cos_sin": "common",
+    "linear_bearing_force": "linear_bearing", "linear_bearing_force_reference": "linear_bearing",
+    "rub_force": "rub", "rub_force_reference": "rub", "rub_kernel": "rub",
+    "half_film_integrals": "sfd", "sfd_force": "sfd", "sfd_force_reference": "sfd", "sfd_kernel": "sfd",
+    "sommerfeld_integrals": "sfd",
+}
+
+
+def __getattr__(name):
+    if name in _WHERE:
+        value = getattr(import_module(f".{_WHERE[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def unbalance_force(t, omega, unbalance, phase=0.0):

@@ -1,7 +1,7 @@
 """Rolling bearing: Hertz contact of the rolling elements with a radial clearance, the cage
-turning with the shaft (varying compliance, eqs 1-5). One place for the kind: its parameter
-layout, its link-table row, its Numba kernels, its checked public function and its readable
-reference twin (which shares no code with the kernels).
+turning with the shaft (varying compliance, eqs 1-5). Its Numba kernels, its checked public
+function and its readable reference twin (which shares no code with the kernels); the kind's
+engine entry, parameter layout and link-table row are in :mod:`.kinds.bearing`.
 """
 from __future__ import annotations
 
@@ -10,26 +10,8 @@ import math
 import numpy as np
 from numba import njit
 
-from .common import N_PARAMS, element_directions, finite, need, to_fixed_frame
-
-#: the kind's code in a link table
-KIND = 0
-#: parameter layout of its row: number of rolling elements, contact stiffness (N/m^exponent),
-#: radial clearance (m), contact exponent, cage speed per shaft speed, index of its spool
-N_ROLLING, C_B, CLEARANCE, EXPONENT, CAGE_RATIO, SPOOL = range(6)
-
-
-def link_row(n_rolling, c_b, clearance, exponent, cage_ratio, spool) -> np.ndarray:
-    """The link-table row of a bearing (see the layout above)."""
-    row = np.zeros(N_PARAMS)
-    row[[N_ROLLING, C_B, CLEARANCE, EXPONENT, CAGE_RATIO, SPOOL]] = n_rolling, c_b, clearance, exponent, cage_ratio, spool
-    return row
-
-
-def forcing_order(row, omegas, reference_omega) -> float:
-    """Its ball-pass (varying-compliance) frequency as an order of the reference spool."""
-    return row[N_ROLLING] * row[CAGE_RATIO] * omegas[int(row[SPOOL])] / reference_omega
-
+from .common import element_directions, finite, need, to_fixed_frame
+from .kinds.bearing import C_B, CAGE_RATIO, CLEARANCE, EXPONENT, KIND, N_ROLLING, SPOOL, link_row  # noqa: F401
 
 @njit(cache=True, _nrt=False)
 def element_angle(p, psi):

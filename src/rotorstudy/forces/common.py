@@ -72,10 +72,7 @@ def to_fixed_frame(c0, s0, fx, fy, kxx, kxy, kyx, kyy):
     return (gx, gy, axx * c0 - axy * s0, axx * s0 + axy * c0, ayx * c0 - ayy * s0, ayx * s0 + ayy * c0)
 
 
-#: columns of a link table row (``params[l]``): the kind's own values first, then
-#: ``PHASE_SOURCE``, the link whose rolling-element or blade angle this link shares
-N_PARAMS = 14
-PHASE_SOURCE = 13
+from .kinds import N_PARAMS, PHASE_SOURCE  # noqa: E402,F401  (the table's width, where the kinds define it)
 
 
 class ForceInputError(ValueError):

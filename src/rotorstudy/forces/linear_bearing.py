@@ -1,30 +1,18 @@
 """Linear bearing or seal: a full 2x2 stiffness and damping matrix between two bodies (or a body
 and ground), ``f = -(K r + C rd)``, with coefficients that may depend on speed (interpolated in
 the engine layer from a table, as fluid-film bearings and seals are given by their coefficient
-tables). One place for the kind: its parameter layout, its link-table row, its Numba kernel, its
+tables). Its Numba kernels, its
 checked public function and its readable reference twin.
+The kind's engine entry, parameter layout and link-table row are in
+:mod:`.kinds.linear_bearing`.
 """
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
 
-from .common import N_PARAMS, ForceInputError, finite
-
-#: the kind's code in a link table
-KIND = 3
-#: parameter layout of its row: stiffness kxx, kxy, kyx, kyy (N/m) and damping cxx, cxy, cyx,
-#: cyy (N s/m) at the operating point's speed
-KXX, KXY, KYX, KYY, CXX, CXY, CYX, CYY = range(8)
-
-
-def link_row(stiffness, damping) -> np.ndarray:
-    """The link-table row of a linear bearing from its 2x2 stiffness (N/m) and damping (N s/m)."""
-    row = np.zeros(N_PARAMS)
-    row[[KXX, KXY, KYX, KYY]] = np.asarray(stiffness, float).ravel()
-    row[[CXX, CXY, CYX, CYY]] = np.asarray(damping, float).ravel()
-    return row
-
+from .common import ForceInputError, finite
+from .kinds.linear_bearing import CXX, CXY, CYX, CYY, KIND, KXX, KXY, KYX, KYY, link_row  # noqa: F401
 
 @njit(cache=True, _nrt=False)
 def link_force(x, y, vx, vy, p):

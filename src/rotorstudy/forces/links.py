@@ -1,9 +1,10 @@
 """All links of an engine evaluated together (Numba), for the integrator: the dispatch.
 
-Each link kind lives in a module of its own (:mod:`.bearing`, :mod:`.sfd`, :mod:`.rub`,
-:mod:`.linear_bearing`) with its parameter layout, its link-table row, its kernels, its checked
-public function and its readable reference twin; this module only holds the table and sends
-each link to its kind. A *link table* is plain arrays:
+Each link kind has two modules: :mod:`.kinds` (``kinds/<kind>.py``: its engine entry, parameter
+layout, link-table row and what the system needs of it, NumPy only) and ``<kind>.py`` (its
+kernels, checked public function and readable reference twin). This module holds the table and
+sends each link to its kind: the compiled dispatch below (:func:`link_phases`,
+:func:`link_forces`) is the one switch on kind codes, as Numba needs it. A *link table* is plain arrays:
 
 ``kinds[l]``
     the kind's ``KIND`` code (``BEARING``, ``SFD``, ``RUB``, ``LINEAR``).
@@ -29,7 +30,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from . import bearing, linear_bearing, rub, sfd
+from . import bearing, kinds, linear_bearing, rub, sfd
 from .common import N_PARAMS, PHASE_SOURCE, cos_sin, element_directions
 
 BEARING = bearing.KIND
@@ -37,7 +38,7 @@ SFD = sfd.KIND
 RUB = rub.KIND
 LINEAR = linear_bearing.KIND
 #: a readable name of each kind code (tables, messages)
-KIND_NAMES = {BEARING: "bearing", SFD: "sfd", RUB: "rub", LINEAR: "linear_bearing"}
+KIND_NAMES = {k.KIND: k.NAME for k in kinds.KINDS}
 
 __all__ = ["BEARING", "SFD", "RUB", "LINEAR", "N_PARAMS", "PHASE_SOURCE", "element_count", "share_phases",
            "direction_table", "link_phases", "link_forces", "link_forces_at"]
@@ -45,31 +46,22 @@ __all__ = ["BEARING", "SFD", "RUB", "LINEAR", "N_PARAMS", "PHASE_SOURCE", "eleme
 
 def element_count(kind: int, row) -> int:
     """Rolling elements of a bearing, blades of a rub; 0 for the kinds that do not turn."""
-    if kind == BEARING:
-        return int(row[bearing.N_ROLLING])
-    if kind == RUB:
-        return int(row[rub.N_BLADES])
-    return 0
+    return kinds.by_code(kind).element_count(row)
 
 
-def share_phases(kinds: np.ndarray, params: np.ndarray) -> None:
-    """Fill ``params[:, PHASE_SOURCE]``: each bearing or rub points to the first link
-    turning at the same angle (same kind, element count, spool and, for bearings,
-    cage ratio), itself if none comes before it."""
-    def key(l):
-        p = params[l]
-        if kinds[l] == BEARING:
-            return int(kinds[l]), p[bearing.N_ROLLING], p[bearing.CAGE_RATIO], p[bearing.SPOOL]
-        return int(kinds[l]), p[rub.N_BLADES], p[rub.SPOOL]
-
+def share_phases(codes: np.ndarray, params: np.ndarray) -> None:
+    """Fill ``params[:, PHASE_SOURCE]``: each link that turns points to the first link turning
+    at the same angle (same kind and the kind's ``phase_key``: element count, spool and, for
+    bearings, cage ratio), itself if none comes before it."""
     first = {}
-    for l in range(len(kinds)):
-        params[l, PHASE_SOURCE] = first.setdefault(key(l), l) if kinds[l] in (BEARING, RUB) else l
+    for l in range(len(codes)):
+        key = kinds.by_code(codes[l]).phase_key(params[l])
+        params[l, PHASE_SOURCE] = l if key is None else first.setdefault((int(codes[l]), *key), l)
 
 
-def direction_table(kinds: np.ndarray, params: np.ndarray) -> np.ndarray:
+def direction_table(codes: np.ndarray, params: np.ndarray) -> np.ndarray:
     """``dirs[l, j]``: :func:`element_directions` of each bearing and rub, shape (L, n_max, 5)."""
-    counts = [element_count(k, p) for k, p in zip(kinds, params)]
+    counts = [element_count(k, p) for k, p in zip(codes, params)]
     dirs = np.zeros((len(counts), max(counts, default=0) or 1, 5))
     for l, n in enumerate(counts):
         if n:

@@ -1,7 +1,8 @@
 """Blade-casing rub: N blades against a casing with a local deformation, normal contact
-stiffness and Coulomb friction against the sense of rotation (eqs 11-18). One place for the
-kind: its parameter layout, its link-table row, its Numba kernels, its checked public function
+stiffness and Coulomb friction against the sense of rotation (eqs 11-18). Its Numba kernels, its checked public function
 and its readable reference twin (one ``cos``/``sin`` per blade, no code shared with the kernels).
+The kind's engine entry, parameter layout and link-table row are in
+:mod:`.kinds.rub`.
 """
 from __future__ import annotations
 
@@ -10,31 +11,9 @@ import math
 import numpy as np
 from numba import njit
 
-from .common import N_PARAMS, element_directions, finite, need, to_fixed_frame
-
-#: the kind's code in a link table
-KIND = 2
-#: parameter layout of its row: number of blades, casing stiffness k_c (N/m), friction
-#: coefficient, gap and deformation depth (m), deformation centre and half-width (rad), index of
-#: its spool, the disk-casing position the gap is measured from (m), and the constants
-#: ``cos(angle)``, ``sin(angle)``, ``cos(half_width)``
-(N_BLADES, K_C, FRICTION, GAP, DEPTH, ANGLE, HALF_WIDTH, SPOOL, X0, Y0, COS_ANGLE, SIN_ANGLE,
- COS_HALF_WIDTH) = range(13)
-
-
-def link_row(n_blades, k_c, friction, gap, depth, angle, half_width, spool, x0=0.0, y0=0.0) -> np.ndarray:
-    """The link-table row of a rub (see the layout above)."""
-    row = np.zeros(N_PARAMS)
-    row[[N_BLADES, K_C, FRICTION, GAP, DEPTH, ANGLE, HALF_WIDTH, SPOOL, X0, Y0]] = (
-        n_blades, k_c, friction, gap, depth, angle, half_width, spool, x0, y0)
-    row[COS_ANGLE], row[SIN_ANGLE], row[COS_HALF_WIDTH] = math.cos(angle), math.sin(angle), math.cos(half_width)
-    return row
-
-
-def forcing_order(row, omegas, reference_omega) -> float:
-    """Its blade-passing frequency as an order of the reference spool."""
-    return row[N_BLADES] * omegas[int(row[SPOOL])] / reference_omega
-
+from .common import element_directions, finite, need, to_fixed_frame
+from .kinds.rub import (ANGLE, COS_ANGLE, COS_HALF_WIDTH, DEPTH, FRICTION, GAP, HALF_WIDTH, K_C, KIND,  # noqa: F401
+                         N_BLADES, SIN_ANGLE, SPOOL, X0, Y0, link_row)
 
 @njit(cache=True, _nrt=False)
 def element_angle(p, psi):

@@ -1,7 +1,8 @@
 """Squeeze-film damper: short-bearing, pi-film (half-Sommerfeld) oil film force on the outer
-ring (eqs 6-10), with the Sommerfeld integrals in closed form. One place for the kind: its
-parameter layout, its link-table row, its Numba kernels, its checked public function and its
+ring (eqs 6-10), with the Sommerfeld integrals in closed form. Its Numba kernels, its checked public function and its
 readable reference twin (quadrature of the film pressure, no code shared with the kernels).
+The kind's engine entry, parameter layout and link-table row are in
+:mod:`.kinds.sfd`.
 """
 from __future__ import annotations
 
@@ -10,23 +11,8 @@ import math
 import numpy as np
 from numba import njit
 
-from .common import N_PARAMS, finite, need
-
-#: the kind's code in a link table
-KIND = 1
-#: parameter layout of its row: viscosity (Pa s), radius, length, clearance (m), and the two
-#: constants its kernel uses, ``mu radius length^3 / clearance^3`` and ``1 / clearance``
-MU, RADIUS, LENGTH, CLEARANCE, SCALE, INV_CLEARANCE = range(6)
-
-
-def link_row(mu, radius, length, clearance) -> np.ndarray:
-    """The link-table row of an SFD (see the layout above)."""
-    row = np.zeros(N_PARAMS)
-    row[[MU, RADIUS, LENGTH, CLEARANCE]] = mu, radius, length, clearance
-    row[SCALE] = mu * radius * length ** 3 / clearance ** 3
-    row[INV_CLEARANCE] = 1.0 / clearance
-    return row
-
+from .common import finite, need
+from .kinds.sfd import CLEARANCE, INV_CLEARANCE, KIND, LENGTH, MU, RADIUS, SCALE, link_row  # noqa: F401
 
 @njit(cache=True, _nrt=False)
 def link_force(x, y, vx, vy, p):

@@ -25,8 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..forces import sfd
-from ..forces.links import LINEAR, SFD, element_count, link_forces
+from ..forces import kinds
+from ..forces.links import element_count, link_forces
 from .system import System, static_equilibrium
 
 #: cage (or blade) positions sampled per element pitch for the averaged stiffness: the contact
@@ -70,14 +70,9 @@ def linearised_links(system: System, q_static: np.ndarray | None = None) -> Line
         dmat = np.zeros((nl, 2, 2))
         link_forces(r, zero, phase, L.kinds, L.params, system.omegas, L.dirs, g, kmat, dmat)
         k_links += kmat / PITCH_SAMPLES
-    for l in range(nl):
-        if L.kinds[l] == LINEAR:  # its damping is its own, whatever the state
-            c_links[l] = dmat[l]
-        if L.kinds[l] == SFD:
-            eps = float(np.hypot(r[2 * l], r[2 * l + 1]) * L.params[l, sfd.INV_CLEARANCE])
-            c = 0.5 * np.pi * L.params[l, sfd.SCALE] / (1.0 - min(eps, 0.99) ** 2) ** 1.5
-            c_links[l] = c * np.eye(2)
-            k_links[l] = 0.0
+    for l in range(nl):  # each kind's tangent from the cage-averaged kernel stiffness and its damping
+        k_links[l], c_links[l] = kinds.by_code(L.kinds[l]).linearised(L.params[l], r[2 * l:2 * l + 2], k_links[l],
+                                                                        dmat[l])
     Kd = np.zeros((2 * nl, 2 * nl))
     Cd = np.zeros((2 * nl, 2 * nl))
     for l in range(nl):

@@ -16,8 +16,9 @@ from ..engine.assembly import Assembly, assemble
 from ..engine.kinematics import RPM, common_period, spool_speeds
 from ..engine.model import Engine, load_engine
 from ..engine.reduction import component_modes
-from ..forces import bearing, linear_bearing, rub, sfd
-from ..forces.links import BEARING, LINEAR, N_PARAMS, PHASE_SOURCE, RUB, direction_table, link_forces_at, share_phases
+from ..forces import bearing, rub
+from ..forces import kinds as kinds_registry
+from ..forces.links import BEARING, N_PARAMS, PHASE_SOURCE, RUB, direction_table, link_forces_at, share_phases
 from ..yamlio import raise_problems
 from .case import MAX_STEPS_PER_REVOLUTION, Case, CaseError, reference_problems
 from .linear_step import (_block_solve, alpha_parameters, block_inverse, block_order, column_ranges,
@@ -121,10 +122,9 @@ class System:
             out[f"unbalance at node {u['node']}"] = om / w_ref
         L = self.links
         for l, name in enumerate(L.names):
-            if L.kinds[l] == BEARING:
-                out[f"ball pass of {name}"] = bearing.forcing_order(L.params[l], self.omegas, w_ref)
-            elif L.kinds[l] == RUB:
-                out[f"blade passing of {name}"] = rub.forcing_order(L.params[l], self.omegas, w_ref)
+            forcing = kinds_registry.by_code(L.kinds[l]).forcing(L.params[l], self.omegas, w_ref)
+            if forcing is not None:
+                out[f"{forcing[0]} of {name}"] = forcing[1]
         return out
 
     def vc_orders(self) -> dict:
@@ -197,25 +197,10 @@ def _link_table(engine: Engine, assembly: Assembly, case: Case) -> LinkTable:
             db.append(dofs.index(node_b, d) if node_b is not None else -1)
             bound.append(lim)
 
-    if case.variant == "nonlinear":
-        for b in engine.bearings:
-            add(b.name, bearing.KIND,
-                bearing.link_row(b.n_rolling, b.c_b, b.clearance, b.exponent, b.cage_ratio, spool_index[b.spool]),
-                b.rotor, b.ring, bf * max(b.clearance, 1e-6))
-        active = [f.name for f in engine.sfds] if case.sfds is None else case.sfds  # checked in build_system
-        for f in engine.sfds:
-            if f.name in active:
-                add(f.name, sfd.KIND, sfd.link_row(f.mu, f.radius, f.length, f.clearance), f.ring, f.housing,
-                    f.clearance)
-    if case.rub_enabled:
-        for r in engine.rubs:
-            add(r.name, rub.KIND,
-                rub.link_row(r.n_blades, r.k_c, r.friction, r.gap, r.depth, r.angle, r.half_width,
-                             spool_index[r.spool]),
-                r.disk, r.casing, bf * (r.gap + r.depth + 1e-6))
-    for lb in engine.linear_bearings:  # in both support variants; coefficients set per speed
-        add(lb.name, linear_bearing.KIND, linear_bearing.link_row(*lb.coefficients_at(lb.rpm[0])), lb.node_a,
-            lb.node_b, LINEAR_BEARING_BOUND)
+    for kind in kinds_registry.KINDS:  # in code order; each kind says which of its links the case turns on
+        for link in engine.links.get(kind.SECTION, []):
+            if kind.active(case, link):
+                add(link.name, kind.KIND, kind.row(link, spool_index), *kind.nodes(link), kind.bound(link, bf))
     kinds = np.array(kinds, dtype=np.int64)
     params = np.array(params, dtype=float).reshape(-1, N_PARAMS)
     share_phases(kinds, params)
@@ -327,26 +312,27 @@ def _reduced(case: Case, assembly: Assembly, links: LinkTable):
     return reduced, links
 
 
-#: the largest relative displacement of a linear bearing before a run is stopped as diverged, m
-LINEAR_BEARING_BOUND = 0.1
-
-
 def _set_linear_bearings(system: System) -> None:
-    """The coefficients of every linear bearing at the system's speed (its own spool's rpm),
-    on a copy of the shared link table's parameters; a speed outside a table is refused."""
+    """The rows of the links whose coefficients follow the speed (linear bearings: their table
+    at their own spool's rpm), on a copy of the shared link table's parameters; a speed outside
+    a table is refused."""
     L = system.links
-    lin = [(l, lb) for l, lb in zip(np.nonzero(L.kinds == LINEAR)[0],
-                                     system.engine.linear_bearings)]
-    if not lin:
-        return
-    params = L.params.copy()
-    for l, lb in lin:
-        rpm = system.speeds[lb.spool] / RPM
-        if not lb.rpm[0] <= rpm <= lb.rpm[-1]:
-            raise CaseError(f"{system.engine.path}: linear_bearings: {lb.name}: {rpm:.1f} rpm of {lb.spool} is outside "
-                            f"its coefficient table; allowed: {lb.rpm[0]:g}-{lb.rpm[-1]:g} rpm")
-        params[l] = linear_bearing.link_row(*lb.coefficients_at(rpm))
+    by_name = {link.name: link for links in system.engine.links.values() for link in links}
+    params = None
+    for l, name in enumerate(L.names):
+        kind = kinds_registry.by_code(L.kinds[l])
+        try:
+            row = kind.row_at_speed(by_name[name], system.speeds)
+        except ValueError as exc:
+            raise CaseError(f"{system.engine.path}: {exc}") from exc
+        if row is None:
+            continue
+        if params is None:
+            params = L.params.copy()
+        params[l] = row
         params[l, PHASE_SOURCE] = l
+    if params is None:
+        return
     system.links = replace(L, params=params)
 
 
@@ -467,7 +453,7 @@ def static_equilibrium(system: System, tol: float = 1e-13, max_iter: int = 300) 
     q = np.zeros(n)
     if system.links.n == 0:
         return np.linalg.solve(K, f)
-    floor = np.array([1e8 if k == BEARING else (1e6 if k == RUB else 0.0) for k in system.links.kinds])
+    floor = np.array([kinds_registry.by_code(k).STATIC_FLOOR for k in system.links.kinds])
     zero_v = np.zeros(n)
     angles = np.zeros(len(system.omegas))
 
