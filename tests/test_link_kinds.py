@@ -25,7 +25,6 @@ KIND = 4
 NAME = "pin"
 SECTION = "pins"
 K, C = range(2)
-STATIC_FLOOR = 0.0
 ENTRY_SCHEMA = {
     "type": "object", "additionalProperties": False, "required": ["name", "nodes", "k", "c", "source"],
     "properties": {"name": {"type": "string"},
@@ -66,26 +65,6 @@ def row(link, spool_index):
 
 def bound(link, factor):
     return 1.0
-
-
-def element_count(row):
-    return 0
-
-
-def phase_key(row):
-    return None
-
-
-def forcing(row, omegas, reference_omega):
-    return None
-
-
-def linearised(row, r, k, c):
-    return k, c
-
-
-def row_at_speed(link, speeds):
-    return None
 '''
 
 PIN_KERNEL = '''"""The pin's force (kind: :mod:`.kinds.pin`)."""

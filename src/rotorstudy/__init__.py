@@ -58,6 +58,25 @@ def _set_numba_cache_dir() -> None:
 _set_numba_cache_dir()
 
 
+def lazy_names(package: str, where: dict):
+    """``(__getattr__, __dir__)`` for a package whose names ``where`` (name -> submodule) are
+    imported on first use (PEP 562): importing one light submodule of it then imports no other."""
+    import sys
+    from importlib import import_module
+
+    def __getattr__(name):
+        if name in where:
+            value = getattr(import_module(f".{where[name]}", package), name)
+            setattr(sys.modules[package], name, value)
+            return value
+        raise AttributeError(f"module {package!r} has no attribute {name!r}")
+
+    def __dir__():
+        return sorted(set(vars(sys.modules[package])) | set(where))
+
+    return __getattr__, __dir__
+
+
 def kernels_compiled() -> bool:
     """Whether this source version's Numba kernels are in the cache already (if not, the
     first run compiles them, which takes about a minute)."""

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 
-from importlib import import_module
+from .. import lazy_names
 
 # the kernels are imported on first use (PEP 562), so that :mod:`.kinds` (the engine reader's)
 # imports no Numba
@@ -25,12 +25,7 @@ _WHERE = {
 }
 
 
-def __getattr__(name):
-    if name in _WHERE:
-        value = getattr(import_module(f".{_WHERE[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__, __dir__ = lazy_names(__name__, _WHERE)
 
 
 def unbalance_force(t, omega, unbalance, phase=0.0):

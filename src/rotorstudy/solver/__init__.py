@@ -4,7 +4,7 @@ The names below are imported on first use (PEP 562), so that the case reader
 (:mod:`.case`) can be imported without the integrator and Numba: the workflow's
 config checks build the study's DAG with it alone.
 """
-from importlib import import_module
+from .. import lazy_names
 
 _WHERE = {
     "Case": "case", "CaseError": "case", "case_from_dict": "case", "load_case": "case",
@@ -18,13 +18,4 @@ _WHERE = {
 __all__ = sorted(_WHERE)
 
 
-def __getattr__(name):
-    if name in _WHERE:
-        value = getattr(import_module(f".{_WHERE[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_names(__name__, _WHERE)

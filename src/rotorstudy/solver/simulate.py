@@ -494,48 +494,57 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
         q_now = hist.last(lag + plan.window)[0]
         orbit, stats = settle_residuals(q_now, plan.window, lag, len(nodes))
         level = _window_levels(q_now[-plan.window:], len(nodes))
-        passed = orbit <= tol and stats <= tol
         transient = done - plan.record
         if progress is not None:
             progress(max(transient, 0) / system.steps_per_revolution,
                      plan.max_transient / system.steps_per_revolution, orbit, stats)
-        # the horizon of the stationarity test: the decay time, or an eighth of the run if that is
-        # longer (a decay time underestimated, as the centred linearisation does near a fold,
-        # must not shorten it): the last four horizons are tested for a drift, the residuals
-        # compared with those two to four horizons back
-        horizon = max(plan.decay, done // STATIONARY_FRACTION)
-        span = [(d, o, st, lv) for d, o, st, lv in tests if done - 4 * horizon <= d]
-        earlier = [(o, st) for d, o, st, _ in span if d <= done - 2 * horizon]
-        previous_passed = bool(tests) and tests[-1][1] <= tol and tests[-1][2] <= tol
+        found = _verdict(tests, done, orbit, stats, level, plan, tol) if transient >= plan.min_transient else None
         tests.append((done, orbit, stats, level))
         residual, stat_residual = orbit, stats
-        if transient >= plan.min_transient:
-            if passed and previous_passed:
-                verdict = "settled"
-                break
-            if (not passed and earlier and (orbit <= tol or _stalled(orbit, [o for o, _ in earlier]))
-                    and (stats <= tol or _stalled(stats, [st for _, st in earlier]))
-                    and not drifting([d for d, *_ in span] + [done], [lv for *_, lv in span] + [level], tol)):
-                verdict = "steady_irregular"
-                break
+        if found is not None:
+            verdict = found
+            break
         if transient >= plan.max_transient:
             break
-    n_rev = system.steps_per_revolution
-    q_rec, v_rec, eps_rec = hist.last(plan.record)
-    t_end = state.t
-    t = t_end - system.dt * np.arange(plan.record - 1, -1, -1)
-    t_start = t_end - plan.record * system.dt
-    angles_start = state.angles - system.omegas * (plan.record * system.dt)
     s = plan.settling
     s.verdict = verdict
-    s.transient_revolutions = (done - plan.record) / n_rev
+    s.transient_revolutions = (done - plan.record) / system.steps_per_revolution
     s.residual = residual
     s.statistics_residual = stat_residual
-    s.lag_revolutions = lag / n_rev
-    rec = Record(t=t, dofs=dofs, q=q_rec.copy(), v=v_rec.copy(), t_start=t_start, angles_start=angles_start,
-                 newton_per_step=newton_total / max(done, 1), eps_peak=float(eps_rec.max()) if len(eps_rec) else 0.0,
-                 settling=s, work=work)
-    return rec, state
+    s.lag_revolutions = lag / system.steps_per_revolution
+    return _steady_record(system, state, hist, plan.record, dofs, s, newton_total / max(done, 1), work), state
+
+
+def _verdict(tests: list, done: int, orbit: float, stats: float, level, plan: _Plan, tol: float):
+    """The verdict of a test after ``done`` steps, given the tests before it (``(steps done,
+    orbit residual, statistics residual, window levels)``), or None to go on: *settled* when
+    both residuals pass here and at the test before; *steady_irregular* when they do not pass
+    but have stopped changing against the tests two to four horizons back and the window levels
+    do not drift over the last four. The horizon is the decay time, or an eighth of the run if
+    that is longer (a decay time underestimated, as the centred linearisation does near a fold,
+    must not shorten it)."""
+    passed = orbit <= tol and stats <= tol
+    if passed:
+        return "settled" if tests and tests[-1][1] <= tol and tests[-1][2] <= tol else None
+    horizon = max(plan.decay, done // STATIONARY_FRACTION)
+    span = [(d, o, st, lv) for d, o, st, lv in tests if done - 4 * horizon <= d]
+    earlier = [(o, st) for d, o, st, _ in span if d <= done - 2 * horizon]
+    if (earlier and (orbit <= tol or _stalled(orbit, [o for o, _ in earlier]))
+            and (stats <= tol or _stalled(stats, [st for _, st in earlier]))
+            and not drifting([d for d, *_ in span] + [done], [lv for *_, lv in span] + [level], tol)):
+        return "steady_irregular"
+    return None
+
+
+def _steady_record(system: System, state: State, hist: _History, n: int, dofs: list, settling: Settling,
+                   newton_per_step: float, work: dict) -> Record:
+    """The last ``n`` recorded steps, ending at ``state``, as a :class:`Record`."""
+    q_rec, v_rec, eps_rec = hist.last(n)
+    t_end = state.t
+    return Record(t=t_end - system.dt * np.arange(n - 1, -1, -1), dofs=dofs, q=q_rec.copy(), v=v_rec.copy(),
+                  t_start=t_end - n * system.dt, angles_start=state.angles - system.omegas * (n * system.dt),
+                  newton_per_step=newton_per_step, eps_peak=float(eps_rec.max()) if len(eps_rec) else 0.0,
+                  settling=settling, work=work)
 
 
 def section_clocks(system: System, record: Record) -> dict:

@@ -23,6 +23,10 @@ A kind's module names:
     and damping at a static state from the cage-averaged kernel tangents ``k`` and ``c``, and
     its row at the operating point's spool speeds (None: the row does not depend on speed).
 
+The names of the second and third groups have defaults (:data:`DEFAULTS`: a kind that does not
+turn, forces nothing periodic, has the kernel's tangents at rest and a constant row); a kind
+module defines only what differs.
+
 :data:`KINDS` lists them by code (the modules of this package, found by name: a new kind is a
 module here, its kernel and one branch of the dispatch).
 """
@@ -37,8 +41,38 @@ N_PARAMS = 14
 PHASE_SOURCE = 13
 
 
+def _linearised(row, r, k, c):
+    return k, c
+
+
+#: what a kind module need not define: it does not turn, forces nothing periodic, has the
+#: kernel's own tangents at rest, a row that does not follow the speed and no static floor
+DEFAULTS = {
+    "element_count": lambda row: 0,
+    "phase_key": lambda row: None,
+    "forcing": lambda row, omegas, reference_omega: None,
+    "linearised": _linearised,
+    "row_at_speed": lambda link, speeds: None,
+    "STATIC_FLOOR": 0.0,
+}
+#: what a kind module must define
+REQUIRED = ("KIND", "NAME", "SECTION", "ENTRY_SCHEMA", "parse", "nodes", "active", "row", "bound")
+
+
+def _complete(module):
+    """The kind module with :data:`DEFAULTS` for what it leaves out; an incomplete one is refused."""
+    missing = [name for name in REQUIRED if not hasattr(module, name)]
+    if missing:
+        raise TypeError(f"link kind module {module.__name__} lacks {', '.join(missing)}")
+    for name, value in DEFAULTS.items():
+        if not hasattr(module, name):
+            setattr(module, name, value)
+    return module
+
+
 def _discover() -> tuple:
-    mods = [import_module(f"{__name__}.{m.name}") for m in pkgutil.iter_modules(__path__) if not m.name.startswith("_")]
+    mods = [_complete(import_module(f"{__name__}.{m.name}")) for m in pkgutil.iter_modules(__path__)
+            if not m.name.startswith("_")]
     mods.sort(key=lambda m: m.KIND)
     codes = [m.KIND for m in mods]
     if len(set(codes)) != len(codes):
@@ -63,7 +97,7 @@ def register(module) -> None:
     global KINDS
     if any(k.KIND == module.KIND for k in KINDS):
         raise ValueError(f"link kind code {module.KIND} is taken by {by_code(module.KIND).NAME!r}")
-    KINDS = tuple(sorted((*KINDS, module), key=lambda m: m.KIND))
+    KINDS = tuple(sorted((*KINDS, _complete(module)), key=lambda m: m.KIND))
 
 
 def unregister(module) -> None:

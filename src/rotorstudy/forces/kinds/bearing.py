@@ -123,7 +123,3 @@ def forcing(row, omegas, reference_omega) -> tuple:
 def linearised(row, r, k, c) -> tuple:
     """The cage-averaged contact stiffness; no damping of its own."""
     return k, np.zeros((2, 2))
-
-
-def row_at_speed(link, speeds):
-    return None

@@ -16,7 +16,6 @@ SECTION = "linear_bearings"
 #: parameter layout of its row: stiffness kxx, kxy, kyx, kyy (N/m) and damping cxx, cxy, cyx,
 #: cyy (N s/m) at the operating point's speed
 KXX, KXY, KYX, KYY, CXX, CXY, CYX, CYY = range(8)
-STATIC_FLOOR = 0.0
 #: the largest relative displacement before a run is stopped as diverged, m
 BOUND = 0.1
 #: the coefficient keys of an entry's table, row by row of K then C
@@ -113,23 +112,6 @@ def row(link: LinearBearingLink, spool_index: dict) -> np.ndarray:
 
 def bound(link, factor: float) -> float:
     return BOUND
-
-
-def element_count(row) -> int:
-    return 0
-
-
-def phase_key(row):
-    return None
-
-
-def forcing(row, omegas, reference_omega):
-    return None
-
-
-def linearised(row, r, k, c) -> tuple:
-    """Its own stiffness and damping, whatever the state."""
-    return k, c
 
 
 def row_at_speed(link: LinearBearingLink, speeds: dict) -> np.ndarray:

@@ -115,7 +115,3 @@ def forcing(row, omegas, reference_omega) -> tuple:
 
 def linearised(row, r, k, c) -> tuple:
     return k, np.zeros((2, 2))
-
-
-def row_at_speed(link, speeds):
-    return None

@@ -14,7 +14,6 @@ SECTION = "sfds"
 #: parameter layout of its row: viscosity (Pa s), radius, length, clearance (m), and the two
 #: constants its kernel uses, ``mu radius length^3 / clearance^3`` and ``1 / clearance``
 MU, RADIUS, LENGTH, CLEARANCE, SCALE, INV_CLEARANCE = range(6)
-STATIC_FLOOR = 0.0
 
 ENTRY_SCHEMA = {
     "type": "object", "additionalProperties": False,
@@ -83,25 +82,9 @@ def bound(link: SFDLink, factor: float) -> float:
     return link.clearance
 
 
-def element_count(row) -> int:
-    return 0
-
-
-def phase_key(row):
-    return None
-
-
-def forcing(row, omegas, reference_omega):
-    return None
-
-
 def linearised(row, r, k, c) -> tuple:
     """No stiffness (a pi film has no static load capacity) and the centred-to-eccentric film
     damping ``c = pi mu R L^3 / (2 C^3) / (1 - eps^2)^1.5`` at the ring's static eccentricity."""
     eps = float(np.hypot(r[0], r[1]) * row[INV_CLEARANCE])
     damping = 0.5 * np.pi * row[SCALE] / (1.0 - min(eps, 0.99) ** 2) ** 1.5
     return np.zeros((2, 2)), damping * np.eye(2)
-
-
-def row_at_speed(link, speeds):
-    return None
