@@ -92,27 +92,6 @@ def _scheme(dt, rho_inf):
 
 
 @njit(cache=True, _nrt=False)
-def _predict(q, v, a, sc, fused, q_hat, v_hat, uw, uw_rows):
-    """The Newmark predictors ``q_hat, v_hat`` and the history weights ``u, w`` of the step
-    (sparse form: columns of ``uw``; fused form: rows of ``uw_rows``)."""
-    dt, am, af, gamma, beta = sc.dt, sc.am, sc.af, sc.gamma, sc.beta
-    cq, cv, cm = sc.cq, sc.cv, sc.cm
-    for i in range(q.shape[0]):
-        qh = q[i] + dt * v[i] + dt * dt * (0.5 - beta) * a[i]
-        vh = v[i] + dt * (1.0 - gamma) * a[i]
-        q_hat[i] = qh
-        v_hat[i] = vh
-        u = (1.0 - am) * cq * qh - am * a[i] + af * cm * q[i]
-        w = (1.0 - af) * (cv * qh - vh) - af * v[i] + af * cv * q[i]
-        if fused:
-            uw_rows[0, i] = u
-            uw_rows[1, i] = w
-        else:
-            uw[i, 0] = u
-            uw[i, 1] = w
-
-
-@njit(cache=True, _nrt=False)
 def _link_predictors(links, fused, q_lin, q_hat, v_hat, g_scaled, r_lin, r_hat, rd_hat):
     """``r_lin = B^T q_lin`` (fused: ``+ S alpha_f / (1 - alpha_f) g0``, as ``B^T P = S``) and the
     link coordinates' Newmark predictors."""
@@ -192,6 +171,7 @@ def generalized_alpha_run(q, v, a, t0, dt, n_steps, rho_inf, linear, loads, link
     blk_start, blk_inv, bound = linear.blk_start, linear.blk_inv, links.bound
     kinds, params, omegas, angle0 = links.kinds, links.params, links.omegas, links.angle0
     big_blocks = blk_inv.shape[1] > _BLAS_BLOCK
+    am, af, gamma, beta, cq, cv, cm = sc.am, sc.af, sc.gamma, sc.beta, sc.cq, sc.cv, sc.cm
     n, m2, nl = q.shape[0], links.dof_a.shape[0], links.kinds.shape[0]
     q_hat, v_hat, aq, rhs, q_lin = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     uw, uw_rows = np.empty((n, 2)), np.empty((2, n))
@@ -220,7 +200,22 @@ def generalized_alpha_run(q, v, a, t0, dt, n_steps, rho_inf, linear, loads, link
     for step in range(n_steps):
         t_0 = t0 + step * dt
         t1 = t_0 + dt
-        _predict(q, v, a, sc, fused, q_hat, v_hat, uw, uw_rows)
+        # predict: the Newmark predictors and the history weights u, w (inline: here the
+        # compiler knows that the arrays allocated above alias nothing and vectorizes the loop;
+        # as a function of its own it cost 3 % of a step, measured)
+        for i in range(n):
+            qh = q[i] + dt * v[i] + dt * dt * (0.5 - beta) * a[i]
+            vh = v[i] + dt * (1.0 - gamma) * a[i]
+            q_hat[i] = qh
+            v_hat[i] = vh
+            u = (1.0 - am) * cq * qh - am * a[i] + af * cm * q[i]
+            w = (1.0 - af) * (cv * qh - vh) - af * v[i] + af * cv * q[i]
+            if fused:
+                uw_rows[0, i] = u
+                uw_rows[1, i] = w
+            else:
+                uw[i, 0] = u
+                uw[i, 1] = w
         if fused:
             linear_response_fused(linear, loads, sc.af, sc.inv1f, t_0, t1, q, uw_rows, g, g_scaled, q_lin)
         else:
