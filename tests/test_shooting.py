@@ -411,3 +411,25 @@ def test_natural_and_arclength_continuation_share_one_interface():
             P = np.linalg.solve(1j * pt.parameter * np.eye(4) - A, b).real
             assert np.allclose(pt.x, P, atol=1e-9) and stability(pt.multipliers) == "stable"
         assert branch.points[-1].parameter >= 0.5 - 1e-12
+
+
+def test_the_periodic_branch_study_can_follow_the_branch_by_arclength():
+    """`orbits.method: arclength`: the branch study continues by pseudo-arclength over the grid's
+    range (reduced model, linear supports, k_c = 2e8 N/m): every orbit converges, the speeds it
+    visits cover the range in branch order, no fold is met there, and each orbit is the one
+    natural continuation finds at its speed (largest multiplier within 1e-3)."""
+    from conftest import ENGINE
+
+    from rotorstudy.study.branches import periodic_branch
+
+    springs = {f"cage{i}": {"kx": k, "ky": k} for i, k in zip(range(1, 7), [5e7, 1.5e7, 1.5e7, 1e7, 5e7, 1.5e7])}
+    doc = dict(engine=str(ENGINE), speed_ratio=1.5, supports=dict(variant="linear", springs=springs),
+               rub=dict(enabled=True, k_c=2e8), unbalance=[dict(node=5, value=1e-5), dict(node=14, value=2e-5)],
+               record_nodes=[5, 14], reduction=dict(max_frequency=10000.0))
+    ds, _ = periodic_branch(doc, [24300.0, 24500.0], "arc", locate_tol=50.0, k=4, method="arclength")
+    rpm = ds["rpm"].values
+    assert ds["converged"].values.all() and len(rpm) >= 3
+    assert rpm[0] == 24300.0 and rpm[-1] > 24500.0 and np.all(np.diff(rpm) > 0)
+    assert ds.attrs["folds_rpm"] == "" and "arclength continuation" in ds.attrs["method"]
+    natural, _ = periodic_branch(doc, [24300.0, float(rpm[1])], "nat", locate_tol=50.0, k=4)
+    assert natural["multiplier_modulus"].values[1, 0] == pytest.approx(ds["multiplier_modulus"].values[1, 0], rel=1e-3)

@@ -153,6 +153,7 @@ rule periodic_branch:
         case=lambda wc: case_dict(config, STUDIES[wc.study], HERE),
         rpms=lambda wc: [float(r) for r in orbit_speeds(wc.study)],
         locate_tol=lambda wc: float(config["orbits"].get("locate_tol_rpm", 10.0)),
+        method=config.get("orbits", {}).get("method", "natural"),
         node=lambda wc: next(iter(STUDIES[wc.study]["figures"].values()))["node"],
         spool=lambda wc: next(iter(STUDIES[wc.study]["figures"].values()))["spool"],
     log:

@@ -116,7 +116,9 @@ properties:
   orbits:
     description: >
       periodic orbits by shooting along the speed grid of these studies (`snakemake -j2 branches`),
-      every rpm_step rpm (a multiple of the study's step), stability changes located to locate_tol_rpm
+      every rpm_step rpm (a multiple of the study's step), stability changes located to locate_tol_rpm;
+      method natural (the orbit at each grid speed, each from the last) or arclength
+      (pseudo-arclength from the first speed over the grid's range: passes folds, follows unstable parts)
     type: object
     additionalProperties: false
     required: [studies, rpm_step]
@@ -124,6 +126,7 @@ properties:
       studies: {type: array, items: {type: string}, minItems: 1}
       rpm_step: {$ref: "#/$defs/positive"}
       locate_tol_rpm: {type: number, exclusiveMinimum: 0, maximum: 10000}
+      method: {enum: [natural, arclength]}
   vc:
     type: object
     additionalProperties: false

@@ -7,7 +7,8 @@ from rotorstudy.study.branches import periodic_branch, write_bifurcation_table
 
 log_to(snakemake.log[0])
 p = snakemake.params
-ds, rows = periodic_branch(p.case, np.asarray(p.rpms, float), snakemake.wildcards.study, locate_tol=p.locate_tol)
+ds, rows = periodic_branch(p.case, np.asarray(p.rpms, float), snakemake.wildcards.study, locate_tol=p.locate_tol,
+                          method=p.method)
 write_netcdf(ds, snakemake.output.branch)
 write_bifurcation_table(snakemake.output.table, rows, ds, snakemake.wildcards.study, p.locate_tol)
 sweep = xr.load_dataset(snakemake.input.sweep)

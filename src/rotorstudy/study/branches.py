@@ -11,13 +11,16 @@ from ..solver import build_system, case_from_dict, run_operating_point
 from ..solver.simulate import Record
 from .sweep import section_samples
 
-def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: float = 10.0, k: int = 6):
+def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: float = 10.0, k: int = 6,
+                    method: str = "natural"):
     """The periodic orbits of a case along speed by shooting (:func:`rotorstudy.orbits.continuation`),
     with their stability and every stability change between grid speeds located to
     ``locate_tol`` rpm and typed.
 
     Starts from the settled time integration at ``rpms[0]`` (its section: where it ended) and
-    continues orbit to orbit. Returns ``(dataset, changes)``: the dataset has per speed the
+    continues orbit to orbit: ``natural``, at each speed of ``rpms``; ``arclength``, by
+    pseudo-arclength over their range (through folds; the dataset's ``rpm`` is then each orbit's
+    speed in branch order, and its ``folds_rpm`` attribute where the branch turns). Returns ``(dataset, changes)``: the dataset has per speed the
     shooting's convergence and residual, the multipliers' moduli and arguments, the verdict and
     the orbit's peak-to-peak at the recorded nodes; ``changes`` one dict per located change.
     """
@@ -29,10 +32,13 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
     system = build_system(case, float(rpms[0]), engine=engine)
     _, state = run_operating_point(system)
     angles = state.angles.copy()
-    options = ContinuationOptions(method="natural", locate_tol=locate_tol, shooting=ShootingOptions(multipliers=k))
+    step = float(abs(rpms[1] - rpms[0])) if len(rpms) > 1 else 100.0
+    options = ContinuationOptions(method=method, locate_tol=locate_tol, p_scale=step, ds=1.0, ds_max=2.0,
+                                  shooting=ShootingOptions(multipliers=k))
     branch = continuation(engine_problem(case, angles, engine=engine), np.concatenate([state.q, state.v]), rpms,
                           options, name=case.name)
     points, changes = branch.points, branch.changes
+    rpms = np.array([pt.parameter for pt in points])
     nodes = list(case.record_nodes)
     dofs = [(nd, d) for nd in nodes for d in ("x", "y")]
     pp = np.full((len(rpms), len(nodes), 2), np.nan)
@@ -75,7 +81,8 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
         "study": name,
         "forcing_period_revolutions": float(system.forcing_period() or float("nan")),
         "method": "shooting (Newton-GMRES) on the forcing-period map of the whole state from the settled "
-                  "time integration at the first speed; natural-parameter continuation",
+                  f"time integration at the first speed; {method} continuation",
+        "folds_rpm": " ".join(f"{f:.1f}" for f in branch.folds),
         "units": "SI; rpm for speeds"}))
     rows = [dict(rpm=c["parameter"], rpm_low=c["interval"][0], rpm_high=c["interval"][1], type=c["type"],
                  largest_multiplier_low=float(np.abs(c["multipliers_low"]).max()),
