@@ -177,3 +177,30 @@ def test_unbalance_response_takes_each_speeds_coefficients(tmp_path):
     at = {rpm: build_system(case, rpm) for rpm in (4000.0, 14500.0)}
     resp = {rpm: unbalance_response(s, [4000.0, 9000.0], [3]) for rpm, s in at.items()}
     np.testing.assert_allclose(resp[14500.0], resp[4000.0], rtol=1e-9)
+
+
+def test_the_linearised_peak_to_peak_of_two_spools_is_that_of_their_sum():
+    """Two unbalance responses at the orders 1 and 1.5: the peak-to-peak of their sum over the
+    common period, against a dense sampling of the closed-form signal (a cos t + b cos(1.5 t + p)),
+    at most the bound 2 (|a| + |b|) the project used before (3.63 against 4 for a = b = 1, p = 0);
+    on the paper's engine at 12000 rpm, between the larger spool's own and that bound."""
+    from conftest import ENGINE
+
+    from rotorstudy.solver import build_system, case_from_dict
+    from rotorstudy.solver.linearised import linearised_links, two_frequency_peak_to_peak, unbalance_response
+
+    t = np.linspace(0.0, 4.0 * np.pi, 2_000_001)
+    for a, b, p in ((1.0, 1.0, 0.0), (1.0, 0.6, 1.0), (0.3, 1.0, 2.5)):
+        y = a * np.cos(t) + b * np.cos(1.5 * t + p)
+        pp = two_frequency_peak_to_peak(np.array([[a], [b * np.exp(1j * p)]]), np.array([1.0, 1.5]), 2, 1.0)[0]
+        assert pp == pytest.approx(np.ptp(y), rel=1e-4)
+        assert pp <= 2 * (a + b) + 1e-12
+    one = two_frequency_peak_to_peak(np.array([[0.7 * np.exp(0.3j)]]), np.array([1.0]), 2, 1.0)[0]
+    assert one == pytest.approx(1.4, rel=1e-14)  # one component: 2 |Y| exactly
+    case = case_from_dict(dict(engine=str(ENGINE), speed_ratio=1.5, supports=dict(sfds=["sfd2", "sfd3", "sfd4", "sfd6"]),
+                               unbalance=[dict(node=5, value=1e-5), dict(node=14, value=2e-5)], record_nodes=[5]))
+    s = build_system(case, 12000.0)
+    lin = linearised_links(s)
+    both = unbalance_response(s, [12000.0], [5], lin)[0, 0]
+    own = [unbalance_response(s, [12000.0], [5], lin, spool=sp)[0, 0] for sp in ("rotor1", "rotor2")]
+    assert max(own) < both < sum(own)

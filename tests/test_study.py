@@ -187,3 +187,42 @@ def test_a_sweep_dataset_is_what_its_declarations_say():
                 continue
             assert name in SWEEP_VARIABLES or name in {"displacement", "velocity", "spectrum", "own_order_amplitude",
                                                        "peak_to_peak"}, (module, name)
+
+
+def test_written_datasets_follow_cf_conventions(tmp_path):
+    """What compliance-checker (CF-1.11) asked of the netCDF files, as assertions: Conventions,
+    title and history; no fill value on a coordinate; every dimension with a coordinate and every
+    coordinate with a long name; time with its standard name; every data variable with units or
+    flag meanings (or a long name for a plain flag); a gathered sweep stores its study config."""
+    import netCDF4
+    import yaml
+
+    from rotorstudy.io import gather_sweep, write_netcdf
+    from rotorstudy.study.sweep import operating_point
+
+    doc = dict(engine=str(DATA / "single_rotor.yaml"), unbalance=[dict(node=3, value=1e-5)], record_nodes=[3],
+               integration=dict(steps_per_revolution=64))
+    chunk = tmp_path / "up_chunk0.nc"
+    write_netcdf(sweep_chunk(doc, [3000.0], 200.0, "small"), chunk)
+    gathered = gather_sweep({"up": [chunk]}, study_config={"sweep": {"rpm_step": 150.0}, "studies": {}})
+    write_netcdf(gathered, tmp_path / "small.nc")
+    point, _, _ = operating_point(doc, 3000.0, "point")
+    write_netcdf(point, tmp_path / "point.nc")
+    for name in ("up_chunk0.nc", "small.nc", "point.nc"):
+        with netCDF4.Dataset(tmp_path / name) as nc:
+            assert nc.getncattr("Conventions") == "CF-1.11"
+            assert nc.getncattr("title") and "created by rotorstudy" in nc.getncattr("history")
+            for dim in nc.dimensions:
+                assert dim in nc.variables, (name, dim)
+            for vname, var in nc.variables.items():
+                attrs = var.ncattrs()
+                if vname in nc.dimensions:
+                    assert "_FillValue" not in attrs, (name, vname)
+                assert "long_name" in attrs, (name, vname)
+                if vname not in nc.dimensions and var.dtype.kind == "f":
+                    assert "units" in attrs or "flag_meanings" in attrs, (name, vname)
+            if "time" in nc.variables:
+                assert nc["time"].getncattr("standard_name") == "time"
+    ds = xr.load_dataset(tmp_path / "small.nc")
+    assert yaml.safe_load(ds.attrs["study_config"])["sweep"]["rpm_step"] == 150.0
+    assert "state_dof" not in ds.dims and "final_q" not in ds

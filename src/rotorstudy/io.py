@@ -57,6 +57,7 @@ def case_provenance(case, engine, extra: dict | None = None) -> dict:
     the package version and code revision, the case (its name, file, hash and YAML, paths
     relative to the project), the engine file and its hash, the integration settings, the
     model (full or reduced), the time and the conventions; ``extra`` added on top."""
+    created = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
     model = ("full assembled model" if case.reduction is None else
              f"reduced: fixed-interface component modes up to {float(case.reduction['max_frequency']):g} Hz")
     attrs = {
@@ -71,8 +72,13 @@ def case_provenance(case, engine, extra: dict | None = None) -> dict:
         "integrator": "generalized-alpha (Chung-Hulbert), Newton on link coordinates",
         "integration": json.dumps(case.integration.as_dict(), sort_keys=True),
         "model": model,
-        "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
-        "conventions": "SI units; x, y lateral, y up (gravity along -y); spin about +z",
+        "created_utc": created,
+        "frame_conventions": "SI units; x, y lateral, y up (gravity along -y); spin about +z",
+        "Conventions": "CF-1.11",
+        "title": f"rotorstudy result of case {case.name} on engine {Path(engine.path).name}",
+        "history": f"{created} created by rotorstudy {__version__} (code revision {code_revision()})",
+        "institution": "rotorstudy",
+        "source": "numerical simulation: finite-element rotor model, generalized-alpha time integration",
     }
     if extra:
         attrs.update(extra)
@@ -261,29 +267,81 @@ def order_amplitude(sweep: xr.Dataset, node: int, order: float) -> np.ndarray:
     return sel.sel(order=order, method="nearest").values
 
 
-def gather_sweep(paths_by_branch: dict) -> xr.Dataset:
-    """Concatenate chunk datasets along speed (sorted) and the branches (run-up, run-down)."""
+def without_final_state(ds: xr.Dataset) -> xr.Dataset:
+    """A chunk without the state it carries to the next chunk, and without the index
+    coordinates that only that state used."""
+    ds = ds.drop_vars([v for v in FINAL_STATE_VARS if v in ds])
+    unused = [c for c in ds.coords if c in ds.dims and not any(c in ds[v].dims for v in ds.data_vars)]
+    return ds.drop_vars(unused)
+
+
+def gather_sweep(paths_by_branch: dict, study_config: dict | None = None) -> xr.Dataset:
+    """Concatenate chunk datasets along speed (sorted) and the branches (run-up, run-down); with
+    ``study_config`` (the workflow config) stored as YAML in the ``study_config`` attribute."""
     per_branch = []
     messages = []
     for branch, paths in paths_by_branch.items():
         parts = [xr.load_dataset(p) for p in paths]
-        parts = [d.drop_vars([v for v in FINAL_STATE_VARS if v in d]) for d in parts]
+        parts = [without_final_state(d) for d in parts]
         messages += [m for d in parts for m in d.attrs.get("divergence_messages", "").split("\n") if m]
         per_branch.append(xr.concat(parts, dim="rpm", combine_attrs="override").sortby("rpm"))
     ds = xr.concat(per_branch, dim="branch", combine_attrs="override")
     ds = ds.assign_coords(branch=("branch", list(paths_by_branch), {"long_name": "sweep direction"}))
     ds.attrs["chunks"] = sum(len(p) for p in paths_by_branch.values())
     ds.attrs["divergence_messages"] = "\n".join(messages)
+    if study_config is not None:
+        import yaml
+
+        ds.attrs["study_config"] = yaml.safe_dump(_plain(study_config), sort_keys=False)
+    return ds
+
+
+def _plain(value):
+    """A config as plain dicts, lists and scalars (Snakemake's config may hold its own types)."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    return value
+
+
+#: long names of the coordinates rotorstudy's datasets use (CF: every coordinate says what it is)
+COORDINATE_NAMES = {
+    "rpm": "rotor1 (reference spool) speed", "node": "node id of the engine file", "direction": "lateral direction",
+    "order": "frequency in orders of the reference spool's speed", "branch": "sweep direction", "time": "time",
+    "frequency": "frequency", "multiplier": "rank by modulus", "spool": "spool", "sweep": "sweep",
+}
+
+
+def cf_dataset(ds: xr.Dataset) -> xr.Dataset:
+    """``ds`` as CF-1.11 asks: every dimension with a coordinate (an index where it has none),
+    every coordinate with a long name, ``time`` with its standard name."""
+    ds = ds.copy()
+    for dim in ds.dims:
+        if dim not in ds.coords:
+            ds = ds.assign_coords({dim: (dim, np.arange(ds.sizes[dim]), {"long_name": f"index along {dim}"})})
+    for name in ds.coords:
+        attrs = ds[name].attrs
+        if "long_name" not in attrs:
+            label = COORDINATE_NAMES.get(name) or (f"time of the Poincare sample ({name[len('poincare_time_'):]})"
+                                                   if name.startswith("poincare_time_") else name.replace("_", " "))
+            ds[name].attrs["long_name"] = label
+    if "time" in ds.coords:
+        ds["time"].attrs.setdefault("standard_name", "time")
+        ds["time"].attrs.setdefault("units", "s")
     return ds
 
 
 def write_netcdf(ds: xr.Dataset, path) -> None:
-    """Write a dataset so that ``path`` either holds the whole result or does not exist."""
+    """Write a dataset so that ``path`` either holds the whole result or does not exist, as
+    :func:`cf_dataset` makes it and with no fill value on its coordinates."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    ds = cf_dataset(ds)
+    encoding = {name: {"_FillValue": None} for name in ds.coords if ds[name].dtype.kind in "fc"}
     try:
-        ds.to_netcdf(tmp)
+        ds.to_netcdf(tmp, encoding=encoding)
         tmp.replace(path)
     finally:
         if tmp.exists():

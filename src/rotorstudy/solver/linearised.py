@@ -119,12 +119,13 @@ def unbalance_response(system: System, rpms, nodes, lin: LinearisedLinks | None 
                        spool: str | None = None) -> np.ndarray:
     """Peak-to-peak ``y`` displacement (m) of ``nodes`` in the linearised engine at each speed.
 
-    Each unbalance drives its spool's 1x forward circular load; the responses
-    to the unbalances of different spools have different frequencies, so the
-    peak-to-peak of their sum is ``2 sum |Y_e|``. Gyroscopic terms follow the
-    speed; the links stay linearised at the static equilibrium of ``system``.
-    With ``spool``, only that spool's unbalances: the response at its own order,
-    whose peak-to-peak ``2 |Y|`` is exact (a rotordynamicist's critical speed).
+    Each unbalance drives its spool's 1x forward circular load; the responses to the unbalances
+    of one spool add as phasors ``Y_s``, and the responses of different spools have different
+    frequencies: the peak-to-peak is that of ``y(t) = sum_s Re(Y_s exp(i w_s t))`` over the
+    spools' common period (:func:`two_frequency_peak_to_peak`; ``2 sum |Y_s|`` is its upper
+    bound). Gyroscopic terms follow the speed; the links stay linearised at the static
+    equilibrium of ``system``. With ``spool``, only that spool's unbalances: the response at its
+    own order, whose peak-to-peak is ``2 |Y|`` (a rotordynamicist's critical speed).
 
     Returns
     -------
@@ -143,7 +144,9 @@ def unbalance_response(system: System, rpms, nodes, lin: LinearisedLinks | None 
     iy = a.dofs.indices([(n, "y") for n in nodes])
     names = list(system.engine.spools)
     out = np.zeros((len(rpms), len(nodes)))
+    period = system.spool_period()  # reference revolutions, or None
     for i, rpm in enumerate(rpms):
+        phasors = {}  # spool -> the y phasors of the nodes
         speeds = spool_speeds(system.engine, float(rpm), system.case.speed_ratio)
         C = C0 + a.gyroscopic(speeds)
         Ks = K
@@ -159,8 +162,33 @@ def unbalance_response(system: System, rpms, nodes, lin: LinearisedLinks | None 
             F[ix] = value * w * w * np.exp(1j * ph)
             F[jy] = -1j * value * w * w * np.exp(1j * ph)
             X = np.linalg.solve(Ks - w * w * a.M + 1j * w * C, F)
-            out[i] += 2.0 * np.abs(X[iy])
+            phasors[names[sp]] = phasors.get(names[sp], 0.0) + X[iy]
+        omegas = np.array([speeds[name] for name in phasors])
+        out[i] = two_frequency_peak_to_peak(np.array(list(phasors.values())), omegas,
+                                            period, float(rpm) * 2.0 * np.pi / 60.0) if phasors else 0.0
     return out
+
+
+#: samples per period of the fastest component (the peak read to (1 - cos(pi / n)): 8e-5)
+PP_SAMPLES = 256
+#: reference revolutions sampled when the spools have no common period within reach
+PP_REVOLUTIONS_WITHOUT_PERIOD = 200
+
+
+def two_frequency_peak_to_peak(phasors: np.ndarray, omegas: np.ndarray, period, reference_omega: float) -> np.ndarray:
+    """Peak-to-peak of ``y(t) = sum_s Re(phasors[s] exp(i omegas[s] t))`` per column (m): over
+    the common period (``period`` reference revolutions; None: ``PP_REVOLUTIONS_WITHOUT_PERIOD``
+    of them, a bound from below), ``PP_SAMPLES`` samples per period of the fastest component.
+    One component: ``2 |Y|`` exactly."""
+    phasors = np.atleast_2d(phasors)
+    if len(omegas) == 1:
+        return 2.0 * np.abs(phasors[0])
+    revolutions = float(period) if period is not None else PP_REVOLUTIONS_WITHOUT_PERIOD
+    span = revolutions * 2.0 * np.pi / reference_omega
+    n = int(np.ceil(PP_SAMPLES * span * np.max(np.abs(omegas)) / (2.0 * np.pi))) + 1
+    t = np.linspace(0.0, span, n)
+    y = np.real(np.exp(1j * np.outer(t, omegas)) @ phasors)
+    return y.max(axis=0) - y.min(axis=0)
 
 
 def first_peak(speeds: np.ndarray, y: np.ndarray, fraction: float = 0.5) -> float:

@@ -13,7 +13,7 @@ import xarray as xr
 from ..analysis.resonance import resonance_peak
 from ..engine.kinematics import RPM, spool_speeds
 from ..engine.model import load_engine
-from ..io import FINAL_STATE_VARS, order_amplitude, write_csv
+from ..io import order_amplitude, without_final_state, write_csv
 from ..solver import case_from_dict
 from .sweep import operating_point, run_up_operating_point, sweep_chunk
 
@@ -63,7 +63,7 @@ def sfd_resonance(case_doc: dict, spool_rpm_range, step: float, node: int, spool
     fine = second.isel(rpm=slice(len(path) - len(fine_part), None))
     peak = resonance_peak(fine_part, order_amplitude(fine, node, per))
     ds = xr.concat([first, fine], dim="rpm", combine_attrs="override").sortby("rpm")
-    ds = ds.drop_vars([v for v in FINAL_STATE_VARS if v in ds])
+    ds = without_final_state(ds)
     ds["own_order_amplitude"] = ("rpm", order_amplitude(ds, node, per), {
         "units": "m", "long_name": f"y amplitude of node {node} at the order of {spool} (Hann spectrum)"})
     ds.attrs.update({"resonance_node": int(node), "resonance_spool": spool, "resonance_rpm": float(peak),
