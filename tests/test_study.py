@@ -226,3 +226,46 @@ def test_written_datasets_follow_cf_conventions(tmp_path):
     ds = xr.load_dataset(tmp_path / "small.nc")
     assert yaml.safe_load(ds.attrs["study_config"])["sweep"]["rpm_step"] == 150.0
     assert "state_dof" not in ds.dims and "final_q" not in ds
+
+
+def test_a_single_spool_engine_is_labelled_by_its_own_spool(tmp_path):
+    """The test rig's only spool is `shaft`: its datasets, sweep axis and figures name it, not
+    the paper's rotor1; the waterfall's title is wrapped to the figure, not clipped."""
+    from rotorstudy.io import reference_spool
+    from rotorstudy.plots import waterfall_figure
+
+    doc = dict(engine=str(DATA / "single_rotor.yaml"), unbalance=[dict(node=3, value=1e-5)], record_nodes=[3],
+               integration=dict(steps_per_revolution=64))
+    ds = sweep_chunk(doc, [3000.0, 3100.0], 200.0, "small")
+    assert reference_spool(ds) == "shaft" and ds["rpm"].attrs["long_name"].startswith("shaft")
+    gathered = ds.expand_dims(branch=["up"])
+    fig = waterfall_figure(gathered, 3, "small", "a study whose description is long enough to need more than "
+                                                "one line of the title at the figure's width, as the paper's do")
+    ax = fig.axes[0]
+    assert "shaft" in ax.get_xlabel() and "rotor1" not in ax.get_xlabel()
+    assert "\n" in ax.get_title()
+    fig.canvas.draw()
+    title = ax.title.get_window_extent()
+    assert title.x0 >= 0 and title.x1 <= fig.bbox.width
+
+
+def test_an_unsettled_cell_of_a_parameter_map_is_not_coloured_as_a_regime():
+    """A speed without a steady state at the cap has no regime: in the parameter map its cell is
+    light grey (and in the legend as unsettled), not the colour of the regime its last record got."""
+    from rotorstudy.analysis.regimes import VERDICTS
+    from rotorstudy.plots import parameter_map_figure
+
+    doc = dict(engine=str(DATA / "single_rotor.yaml"), unbalance=[dict(node=3, value=1e-5)], record_nodes=[3],
+               integration=dict(steps_per_revolution=64))
+    ds = sweep_chunk(doc, [3000.0, 3100.0, 3200.0], 200.0, "small").expand_dims(branch=["up"])
+    ds["verdict"][:] = VERDICTS.index("settled")  # this rig's speeds, whatever they reached here
+    ds["regime_code"][:] = 0
+    ds["verdict"][0, 1] = VERDICTS.index("unsettled")
+    spec = {"node": 3, "spool": "shaft", "parameter": {"label": "k_c (N/m)", "key": "rub.k_c"}, "description": "test"}
+    fig = parameter_map_figure([ds], [1e9], ["rig"], spec)
+    cells = {c.get_label(): c for c in fig.axes[0].collections}
+    assert "unsettled" in cells
+    assert np.allclose(cells["unsettled"].get_offsets()[:, 0], [3100.0])
+    assert np.allclose(cells["unsettled"].get_facecolor()[0][:3], 0.8)
+    regime = [c for lab, c in cells.items() if lab != "unsettled"]
+    assert all(3100.0 not in c.get_offsets()[:, 0] for c in regime)

@@ -21,7 +21,9 @@ def _cmd_modal(args) -> int:
     if args.json:
         print(json.dumps([round(float(f), 6) for f in modes.distinct()[: args.n]]))
         return 0
-    print(f"# {engine.name}: linear model at rotor1 {args.speed:g} rpm")
+    from .engine.kinematics import reference_spool
+
+    print(f"# {engine.name}: linear model at {reference_spool(engine)} {args.speed:g} rpm")
     print(f"{'mode':>4} {'f_n (Hz)':>12} {'f_d (Hz)':>12} {'zeta':>9}  whirl")
     for i, (f, fd, z, w) in enumerate(zip(modes.frequency_hz, modes.damped_hz, modes.damping_ratio, modes.whirl)):
         if i >= 2 * args.n:
@@ -36,7 +38,7 @@ def _cmd_campbell(args) -> int:
     check_output(args.output, [args.engine])
     crit = plot_campbell(args.engine, args.output, rpm_max=args.max_rpm, n=args.points, speed_ratio=args.ratio)
     print(f"wrote {args.output}")
-    print(f"{'spool':>8} {'mode':>4} {'rotor1 rpm':>11} {'spool rpm':>10} {'Hz':>8}  whirl")
+    print(f"{'spool':>8} {'mode':>4} {'ref. rpm':>11} {'spool rpm':>10} {'Hz':>8}  whirl")
     for c in crit:
         print(f"{c['spool']:>8} {c['mode']:>4} {c['rpm']:11.0f} {c['spool_rpm']:10.0f} {c['frequency_hz']:8.2f}  {c['whirl']}")
     return 0

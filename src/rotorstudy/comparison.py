@@ -143,7 +143,7 @@ def write_steady_states(datasets: dict, path) -> list:
     write_csv(path, rows, list(rows[0]), [
         "steady states of every sweep (rotorstudy.solver.simulate): speeds that settled (repeat to the tolerance),",
         "that are steady but irregular (stationary statistics above it), and unsettled at the transient's cap;",
-        "and the transient integrated before the record (revolutions of rotor1: min, quartiles, max)"])
+        "and the transient integrated before the record (revolutions of the reference spool: min, quartiles, max)"])
     return rows
 
 

@@ -69,6 +69,7 @@ def case_provenance(case, engine, extra: dict | None = None) -> dict:
         "case_yaml": case.source_text.replace(case.engine_path, project_path(case.engine_path)),
         "engine_file": project_path(engine.path),
         "engine_sha256": engine.sha256,
+        "reference_spool": _reference_spool(engine),
         "integrator": "generalized-alpha (Chung-Hulbert), Newton on link coordinates",
         "integration": json.dumps(case.integration.as_dict(), sort_keys=True),
         "model": model,
@@ -83,6 +84,18 @@ def case_provenance(case, engine, extra: dict | None = None) -> dict:
     if extra:
         attrs.update(extra)
     return attrs
+
+
+def _reference_spool(engine) -> str:
+    from .engine.kinematics import reference_spool
+
+    return reference_spool(engine)
+
+
+def reference_spool(ds) -> str:
+    """The name of the spool a dataset's speeds are given in (its ``reference_spool``
+    attribute; datasets written before it: the reference spool)."""
+    return str(ds.attrs.get("reference_spool", "the reference spool"))
 
 
 def provenance(system, extra: dict | None = None) -> dict:
@@ -203,7 +216,8 @@ SWEEP_VARIABLES = {
     "settled": Variable(("rpm",), "1", "the motion repeats over the lag to the settle tolerance (verdict settled)"),
     "verdict": Variable(("rpm",), "1", "steady-state verdict: " + ", ".join(f"{i} {v}" for i, v in enumerate(VERDICTS)),
                         tuple(VERDICTS)),
-    "transient_revolutions": Variable(("rpm",), "1", "revolutions of rotor1 integrated at this speed before the record"),
+    "transient_revolutions": Variable(("rpm",), "1", "revolutions of the reference spool integrated at this speed before "
+                                                     "the record"),
     "settle_residual": Variable(("rpm",), "1", "last steady-state test: orbit residual max |q(t) - q(t - lag)| / "
                                                "peak-to-peak"),
     "settle_statistics_residual": Variable(("rpm",), "1", "last steady-state test: largest change of the window "
@@ -307,7 +321,7 @@ def _plain(value):
 
 #: long names of the coordinates rotorstudy's datasets use (CF: every coordinate says what it is)
 COORDINATE_NAMES = {
-    "rpm": "rotor1 (reference spool) speed", "node": "node id of the engine file", "direction": "lateral direction",
+    "rpm": "reference spool speed", "node": "node id of the engine file", "direction": "lateral direction",
     "order": "frequency in orders of the reference spool's speed", "branch": "sweep direction", "time": "time",
     "frequency": "frequency", "multiplier": "rank by modulus", "spool": "spool", "sweep": "sweep",
 }

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .engine import assemble, campbell, load_engine, modal_analysis, spool_speeds
+from .engine.kinematics import reference_spool
 from .engine.modal import RPM
 from .io import write_csv
 from .plots import save
@@ -105,7 +106,7 @@ def plot_campbell(engine_path, out_png, rpm_max: float = 42300.0, n: int = 61, n
         ax.plot([c["rpm"]], [c["frequency_hz"]], "kx")
     ax.plot([], [], "o", color="tab:red", ms=3, label="forward whirl")
     ax.plot([], [], "o", color="tab:blue", ms=3, label="backward whirl")
-    ax.set_xlabel("rotor1 speed (rpm)")
+    ax.set_xlabel(f"{reference_spool(engine)} (reference spool) speed (rpm)")
     ax.set_ylabel("natural frequency (Hz)")
     ax.set_ylim(0, 1.1 * cd.frequency_hz.max())
     ax.set_title("Campbell diagram, linear model (x: critical speeds)")

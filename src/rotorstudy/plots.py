@@ -1,11 +1,12 @@
 """Figures from result datasets (matplotlib, Agg backend)."""
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import numpy as np
 
-from .io import unsettled
+from .io import reference_spool, unsettled
 
 
 def _plt():
@@ -66,7 +67,7 @@ def operating_point_figure(ds, node: int, direction: str = "y"):
     ax[1, 1].set_title("spectrum")
     for a_ in ax.flat:
         a_.grid(alpha=0.3)
-    fig.suptitle(f"{ds.attrs.get('case_name', '')}: node {node}, rotor1 {ds.attrs.get('reference_rpm', 0):.0f} rpm")
+    fig.suptitle(f"{ds.attrs.get('case_name', '')}: node {node}, {reference_spool(ds)} {ds.attrs.get('reference_rpm', 0):.0f} rpm")
     fig.tight_layout()
     return fig
 
@@ -152,7 +153,7 @@ def bifurcation_figure(ds, node: int, spool: str, fig_name: str, description: st
     what = "common period of the spools" if var == "poincare_common" else f"revolution of {spool}"
     branches = " (filled: run-up, hollow: run-down)" if len(ds["branch"]) > 1 else ""
     t_f = float(ds.attrs.get("forcing_period_revolutions", float("nan")))
-    period = f"forcing period {t_f:g} rotor1 revolutions" if np.isfinite(t_f) else "no forcing period"
+    period = f"forcing period {t_f:g} {reference_spool(ds)} revolutions" if np.isfinite(t_f) else "no forcing period"
     ax.set_title(f"{fig_name}: {spool}, node {node} ({description})\nsection once per {what}; "
                  f"colour: regime of the motion with a verdict ({period}){branches}", fontsize=9)
     ax.grid(alpha=0.3)
@@ -207,9 +208,12 @@ def waterfall_figure(ds, node: int, study: str, description: str, branch: str | 
     mesh = ax.pcolormesh(speed, orders, log_amp.T, shading="nearest", cmap="magma", vmin=np.log10(top) - 4,
                          vmax=np.log10(top))
     fig.colorbar(mesh, ax=ax, label="log10 amplitude of y (um)")
-    ax.set_xlabel("reference spool speed (rpm)")
-    ax.set_ylabel("frequency / reference spool speed (orders)")
-    ax.set_title(f"{study}: node {node} y spectra against speed ({description}; {b} branch)", fontsize=9)
+    ref = reference_spool(ds)
+    ax.set_xlabel(f"{ref} (reference spool) speed (rpm)")
+    ax.set_ylabel(f"frequency / {ref} speed (orders)")
+    # wrapped to the axes' width: a study's long description used to run off the figure
+    ax.set_title(textwrap.fill(f"{study}: node {node} y spectra against speed ({description}; {b} branch)", 95),
+                 fontsize=9)
     fig.tight_layout()
     return fig
 
@@ -312,7 +316,7 @@ def orbits_over_bifurcation_figure(sweep, branch, node: int, spool: str, fig_nam
 
 def sfd_step_figure(runs: dict, sfd: dict, step: str, node: int, target: str, rpm: float, why: str = ""):
     """Steady response of a node for the variants of one SFD step and without oil film
-    (``why``: where the evaluation speed ``rpm`` of rotor1 comes from)."""
+    (``why``: where the evaluation speed ``rpm`` of the reference spool comes from)."""
     plt = _plt()
     spec = sfd["steps"][step]
     units = {"clearance": ("C", 1e3, "mm"), "mu": ("mu", 1.0, "Pa s"), "length": ("L", 1e3, "mm"),
@@ -340,7 +344,8 @@ def sfd_step_figure(runs: dict, sfd: dict, step: str, node: int, target: str, rp
     for a in ax:
         a.grid(alpha=0.3)
     fixed = ", ".join(f"{k} = {v:g}" for k, v in spec["fixed"].items())
-    fig.suptitle(f"steady response of node {node} ({target}) at rotor1 {rpm:.0f} rpm"
+    ref = reference_spool(next(iter(runs.values())))
+    fig.suptitle(f"steady response of node {node} ({target}) at {ref} {rpm:.0f} rpm"
                  + (f", {why}" if why else "") + f"\nstep {step}, varying {sym} ({fixed}, SI)", fontsize=9.5)
     fig.tight_layout()
     return fig
@@ -476,7 +481,7 @@ def parameter_map_figure(datasets: list, values: list, variants: list, spec: dic
 
     Each cell is one speed of one sweep, coloured by regime; diverged speeds are
     magenta crosses, backward whirl (``whirl_direction < -0.5``) a black ring,
-    unsettled speeds a grey dot.
+    unsettled speeds (no steady state at the transient's cap) light grey cells.
     """
     from .analysis.regimes import REGIMES
 
@@ -494,6 +499,8 @@ def parameter_map_figure(datasets: list, values: list, variants: list, spec: dic
             speed = sel[f"rpm_{spool}"].values
             y = np.full(len(speed), levels.index(value), float)
             labels = np.array([REGIMES[int(c)] for c in sel["regime_code"].sel(node=node).values])
+            loose = unsettled(sel)
+            labels = np.where(loose, "unsettled", labels)  # no steady state: no regime of it either
             step = np.median(np.diff(speed)) if len(speed) > 1 else 1.0
             for lab in dict.fromkeys(labels):
                 rows = labels == lab
@@ -501,7 +508,8 @@ def parameter_map_figure(datasets: list, values: list, variants: list, spec: dic
                     ax.plot(speed[rows], y[rows], "x", color="m", ms=7, mew=1.5, label=None if lab in seen else lab)
                 else:
                     ax.scatter(speed[rows], y[rows], marker="s", s=(200.0 * step / (speed.max() - speed.min() + step)) ** 2 * 4,
-                               color=REGIME_COLOURS.get(lab, "k"), label=None if lab in seen else lab)
+                               color="0.8" if lab == "unsettled" else REGIME_COLOURS.get(lab, "k"),
+                               label=None if lab in seen else lab)
                 seen.add(lab)
             if "whirl_direction" in sel:
                 back = sel["whirl_direction"].sel(node=node).values < -0.5
@@ -509,11 +517,6 @@ def parameter_map_figure(datasets: list, values: list, variants: list, spec: dic
                     ax.plot(speed[back], y[back], "o", mfc="none", mec="k", ms=8, mew=1.0,
                             label=None if "backward whirl" in seen else "backward whirl")
                     seen.add("backward whirl")
-            loose = unsettled(sel)
-            if loose.any():
-                ax.plot(speed[loose], y[loose], ".", color="0.6", ms=3,
-                        label=None if "unsettled" in seen else "unsettled")
-                seen.add("unsettled")
         ax.set_yticks(range(len(levels)), [f"{v:.3g}" for v in levels])
         ax.set_ylim(-0.6, len(levels) - 0.4)
         ax.set_ylabel(spec["parameter"]["label"], fontsize=8)

@@ -24,6 +24,12 @@ MAX_DENOMINATOR = 1000
 ORDER_RTOL = 1e-9
 
 
+def reference_spool(engine) -> str:
+    """The name of the reference spool (``speed_ratio == 1``; the first such), whose rpm every
+    speed of a case or study is given in."""
+    return next((name for name, ratio in engine.spools.items() if np.isclose(ratio, 1.0)), next(iter(engine.spools)))
+
+
 def spool_speeds(engine, reference_rpm: float, speed_ratio: float | None = None) -> dict:
     """Spin speed (rad/s) of every spool for a reference-spool speed in rpm.
 

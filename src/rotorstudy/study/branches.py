@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from ..engine.kinematics import reference_spool
 from ..engine.model import load_engine
 from ..io import case_provenance, write_csv
 from ..solver import build_system, case_from_dict, run_operating_point
@@ -59,7 +60,8 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
     mu = np.array([pt.multipliers for pt in points])
     verdict = [stability(pt.multipliers) if pt.converged else "not converged" for pt in points]
     ds = xr.Dataset(coords={
-        "rpm": ("rpm", np.asarray(rpms, float), {"units": "rpm", "long_name": "rotor1 (reference spool) speed"}),
+        "rpm": ("rpm", np.asarray(rpms, float), {"units": "rpm",
+                                                 "long_name": f"{reference_spool(engine)} (reference spool) speed"}),
         "node": ("node", np.array(nodes)), "direction": ("direction", np.array(["x", "y"])),
         "multiplier": ("multiplier", np.arange(k), {"long_name": "rank by modulus"}),
     })

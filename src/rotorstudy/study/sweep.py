@@ -13,7 +13,7 @@ import xarray as xr
 
 from ..analysis.regimes import REGIMES, classify, incommensurate_peaks, lyapunov_flow, poincare_period, zero_one_test
 from ..analysis.signals import amplitude_spectrum, peak_to_peak, poincare_section
-from ..engine.kinematics import RPM, spool_speeds
+from ..engine.kinematics import RPM, reference_spool, spool_speeds
 from ..engine.model import load_engine
 from ..io import (SETTLING_VARIABLES, SWEEP_VARIABLES, WORK_COUNTS, case_provenance, operating_point_dataset,
                   sweep_variable)
@@ -363,7 +363,8 @@ def sweep_dataset(case, engine, system, rpms, results: _ChunkResults, state, met
     the final state (for the next chunk) and the provenance."""
     nodes = results.values["peak_to_peak"].shape[1]
     ds = xr.Dataset(coords={
-        "rpm": ("rpm", np.asarray(rpms, float), {"units": "rpm", "long_name": "rotor1 (reference spool) speed"}),
+        "rpm": ("rpm", np.asarray(rpms, float), {"units": "rpm",
+                                                 "long_name": f"{reference_spool(engine)} (reference spool) speed"}),
         "node": ("node", np.array(list(case.record_nodes))),
         "direction": ("direction", np.array(["x", "y"])),
     })
