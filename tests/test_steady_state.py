@@ -176,3 +176,18 @@ def test_history_buffer_keeps_the_last_samples():
         for k in (1, 17, 50):
             hq, hv, he = h.last(k)
             assert np.array_equal(hq, q_all[-k:]) and np.array_equal(hv, v_all[-k:]) and np.array_equal(he, e_all[-k:])
+
+
+def test_a_rotor_floating_in_its_clearance_settles_on_its_orbit():
+    """The test rig without gravity: at the static equilibrium the shaft floats inside its
+    2 um bearing clearance, so the linearised engine has an undamped mode (decay time inf). Its
+    steady state is a clean period-1 orbit at 9000 rpm; the lag then comes from the run alone
+    (before: the lag was the whole cap, and 3010 revolutions ended NOT settled)."""
+    from rotorstudy.analysis.regimes import REGIMES
+
+    doc = dict(engine=str(DATA / "single_rotor.yaml"), unbalance=[dict(node=3, value=1e-5)], record_nodes=[3],
+               integration=dict(steps_per_revolution=256, max_transient_revolutions=3000))
+    ds = sweep_chunk(doc, [9000.0], 3000.0, "rig")
+    assert np.isinf(ds["decay_time"].values[0])
+    assert ds["settled"].values[0] == 1 and ds["transient_revolutions"].values[0] < 1000
+    assert REGIMES[int(ds["regime_code"].values[0, 0])] == "period-1"

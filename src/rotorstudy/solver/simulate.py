@@ -262,7 +262,8 @@ def settling_plan(system: System, max_transient_revolutions=None, decay_time=Non
 
     The lag is a whole number of ``lcm(1..n) T_F`` (``n = record_forcing_periods - 1``,
     the longest period the record can show), so that a response of any such period
-    repeats exactly over it, and at least the decay time and the record less one window.
+    repeats exactly over it, and at least the decay time (when the linearised engine has one)
+    and the record less one window.
     """
     from .linearised import decay_time as linearised_decay_time
 
@@ -281,7 +282,10 @@ def settling_plan(system: System, max_transient_revolutions=None, decay_time=Non
     revs_per_second = system.reference_omega / (2 * np.pi)
     max_tr = float(integ.max_transient_revolutions if max_transient_revolutions is None
                    else max_transient_revolutions)
-    tau_revs = min(tau * revs_per_second, max_tr + record)
+    # an undamped or unstable linearised mode (a rotor floating in its clearance without gravity:
+    # no contact at the static equilibrium, so no stiffness there) says nothing of the transient;
+    # the lag then comes from the run alone (it grows to a quarter of it, _Plan.lag_at)
+    tau_revs = min(tau * revs_per_second, max_tr + record) if np.isfinite(tau) else 0.0
     lag = lag_unit * np.ceil(max(record - window, tau_revs, 1.0) / lag_unit - 1e-9)
     steps = lambda revs: int(round(revs * n_rev))  # noqa: E731
     check = max(1, steps(window) // 3)
