@@ -119,3 +119,31 @@ def test_version_names_the_code_revision():
     assert out.startswith(f"rotorstudy {rotorstudy.__version__} (") and code_revision() in out
     rev = code_revision()
     assert rev == "unknown" or len(rev.removesuffix("+dirty")) == 40
+
+
+def test_the_compile_notice_is_keyed_to_this_checkout(tmp_path):
+    """Two checkouts of one version share the cache folder of its source hash, but Numba keeps
+    each checkout's kernels apart (by the source folder's path): a copy of the package whose
+    kernels were never compiled is told so, although this checkout's are."""
+    import os
+    import shutil
+    import subprocess
+    import sys
+
+    import rotorstudy
+    from rotorstudy.solver import build_system, case_from_dict, start_state, advance
+
+    from conftest import ENGINE
+
+    s = build_system(case_from_dict(dict(engine=str(ENGINE), speed_ratio=1.5)), 9000.0)
+    advance(s, start_state(s), 2)  # this checkout's integrator, compiled (or loaded from its cache)
+    assert rotorstudy.kernels_compiled()
+    copy = tmp_path / "elsewhere" / "rotorstudy"
+    shutil.copytree(os.path.dirname(rotorstudy.__file__), copy, ignore=shutil.ignore_patterns("__pycache__"))
+    env = dict(os.environ, PYTHONPATH=str(copy.parent))
+    env.pop("NUMBA_CACHE_DIR", None)
+    out = subprocess.run([sys.executable, "-c", "import rotorstudy; print(rotorstudy.__file__, rotorstudy.kernels_compiled())"],
+                         capture_output=True, text=True, env=env, cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    path, compiled = out.stdout.split()
+    assert path.startswith(str(copy)) and compiled == "False"

@@ -78,8 +78,12 @@ def lazy_names(package: str, where: dict):
 
 
 def kernels_compiled() -> bool:
-    """Whether this source version's Numba kernels are in the cache already (if not, the
-    first run compiles them, which takes about a minute)."""
+    """Whether this checkout's Numba kernels are in the cache already (if not, the first run
+    compiles them, which takes about a minute). Numba keeps each source folder's kernels in a
+    subfolder named after its absolute path (``<folder>_<sha1 of the path>``,
+    numba.core.caching), so another checkout of the same version has its own."""
     cache = Path(os.environ.get("NUMBA_CACHE_DIR", ""))
-    return cache.is_dir() and any(cache.rglob("*.nbi"))
+    solver = os.path.abspath(os.path.join(os.path.dirname(__file__), "solver"))  # as Numba names it
+    own = cache / f"solver_{hashlib.sha1(solver.encode()).hexdigest()}"
+    return own.is_dir() and any(own.glob("generalized_alpha*.nbi"))
 
