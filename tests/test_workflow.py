@@ -115,6 +115,23 @@ def test_an_edit_of_a_study_module_reruns_what_it_can_change(tiny_run, tmp_path,
         assert not any(p == rule or p.startswith(rule + "_") for p in planned), (rule, sorted(planned))
 
 
+def test_the_report_has_the_tables_and_a_caption_per_figure(tiny_run, tmp_path):
+    """`snakemake --report` on the finished tiny study: Tables 3, 6, 7, the critical speeds and the
+    steady states are in it with their captions, and each bifurcation diagram's caption names its
+    figure, its study and its node."""
+    import zipfile
+
+    out = tmp_path / "report.zip"
+    proc = tiny(tiny_run, "--report", str(out))
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    with zipfile.ZipFile(out) as z:
+        html = next(z.read(n).decode() for n in z.namelist() if n.endswith("report.html"))
+    for table in ("table3.csv", "table6.csv", "table7.csv", "critical_speeds.csv", "steady_states.csv"):
+        assert f'"results/tables/{table}"' in html, table
+    assert "Bifurcation diagram fig10a of the study" in html and "tiny: no rub" in html
+    assert "Bifurcation diagram fig16a of the study" in html and "node 5" in html
+
+
 def test_rerunning_one_chunk_plans_exactly_that_job(tiny_run):
     """The README's command for one chunk: --force on its file plans one job, and a chunk that
     does not exist is refused."""

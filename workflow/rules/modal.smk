@@ -4,7 +4,7 @@ rule table3:
         engine=ENGINE,
         code=code("table3"),
     output:
-        table=f"{RES}/tables/table3.csv",
+        table=report(f"{RES}/tables/table3.csv", caption="../report/table3.rst", category="Tables"),
         modes=report(f"{RES}/figures/fig07_modes.png", caption="../report/fig07.rst", category="Linear model"),
     log:
         f"{RES}/logs/table3.log",
@@ -54,7 +54,7 @@ rule critical_speeds:
         campbell=f"{RES}/tables/campbell_crossings.csv",
         code=code("critical_speeds"),
     output:
-        table=f"{RES}/tables/critical_speeds.csv",
+        table=report(f"{RES}/tables/critical_speeds.csv", caption="../report/critical_speeds.rst", category="Tables"),
         energy=f"{RES}/tables/modal_energy.csv",
         figure=report(f"{RES}/figures/critical_modes.png", caption="../report/critical_modes.rst",
                       category="Linear model"),

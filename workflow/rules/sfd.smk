@@ -58,7 +58,7 @@ for _target, _spec in config["sfd"]["targets"].items():
             engine=ENGINE,
             code=code("sfd_table"),
         output:
-            table=f"{RES}/tables/{_spec['table']}.csv",
+            table=report(f"{RES}/tables/{_spec['table']}.csv", caption="../report/sfd_table.rst", category="Tables"),
             figures=[report(f"{RES}/figures/{_spec['figure']}{step}.png", caption="../report/sfd.rst",
                             category="SFD damping") for step in config["sfd"]["steps"]],
         params:

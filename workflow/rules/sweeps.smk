@@ -106,7 +106,7 @@ rule steady_states:
         sweeps=[f"{RES}/sweeps/{study}.nc" for study in STUDIES],
         code=code("steady_states"),
     output:
-        f"{RES}/tables/steady_states.csv",
+        report(f"{RES}/tables/steady_states.csv", caption="../report/steady_states.rst", category="Tables"),
     log:
         f"{RES}/logs/steady_states.log",
     benchmark:
