@@ -399,3 +399,18 @@ def test_a_newton_iteration_cut_short_names_its_key():
                                record_nodes=[5], integration=dict(newton_max=1, max_transient_revolutions=20)))
     with pytest.raises(SimulationError, match=r"12000\.0 rpm.*integration\.newton_max = 1 .*allowed: newton_max 1-1000"):
         run_operating_point(build_system(case, 12000.0))
+
+
+def test_every_cli_argument_has_help_text():
+    """`rotorstudy <command> --help` explains every argument (positional ones too)."""
+    import argparse
+
+    from rotorstudy.cli import build_parser
+
+    parser = build_parser()
+    subs = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    for name, sub in subs.choices.items():
+        for action in sub._actions:
+            if isinstance(action, argparse._HelpAction):
+                continue
+            assert action.help, f"rotorstudy {name}: {action.dest} has no help"
