@@ -37,3 +37,8 @@ if "sfd" in config:
 rule all:
     input:
         all_outputs(),
+
+
+# what the study reached, in the command's own output (not only in the chunk logs and figures)
+onsuccess:
+    print(outcome_summary())

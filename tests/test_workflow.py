@@ -71,6 +71,22 @@ def test_tiny_study_end_to_end(tiny_run):
     assert set(ds["regime_code"].values.ravel()) <= set(range(11))
 
 
+def test_the_command_says_what_the_study_reached(tiny_run):
+    """The run's own output ends with the steady-state outcome (the tiny study: every sweep's
+    speeds, or those without a verdict, named), read from steady_states.csv."""
+    import csv
+
+    rows = list(csv.DictReader(l for l in (tiny_run / "results" / "tables" / "steady_states.csv").read_text().splitlines()
+                               if not l.startswith("#")))
+    proc = tiny(tiny_run, "-j1", "--forcerun=steady_states", "results/tables/steady_states.csv")
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out[-3000:]
+    assert "rotorstudy: done" in out
+    for r in rows:
+        if int(r["diverged"]) or int(r["unsettled"]):
+            assert f"{r['study']} ({r['branch']}): {r['diverged']} diverged, {r['unsettled']} unsettled" in out
+
+
 def test_second_run_has_nothing_to_do(tiny_run):
     proc = tiny(tiny_run, "-n")
     assert proc.returncode == 0

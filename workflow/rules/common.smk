@@ -125,3 +125,21 @@ def all_outputs():
 
 wildcard_constraints:
     study="|".join(STUDIES),
+
+
+def outcome_summary(path=f"{RES}/tables/steady_states.csv") -> str:
+    """One line per study whose sweeps have diverged or unsettled speeds (from the steady-state
+    table, when this run has one), or a line saying every speed has a verdict."""
+    import csv
+
+    if not os.path.exists(path):
+        return "rotorstudy: done"
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
+    bad = [r for r in rows if int(r["diverged"]) or int(r["unsettled"])]
+    if not bad:
+        return f"rotorstudy: done; every speed of the {len(rows)} sweeps has a steady-state verdict ({path})"
+    lines = [f"rotorstudy: done; {len(bad)} of {len(rows)} sweeps have speeds without a steady state ({path}):"]
+    lines += [f"  {r['study']} ({r['branch']}): {r['diverged']} diverged, {r['unsettled']} unsettled of "
+              f"{r['speeds']} speeds" for r in bad]
+    return "\n".join(lines)
