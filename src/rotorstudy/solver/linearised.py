@@ -108,11 +108,33 @@ def decay_time(system: System, lin: LinearisedLinks | None = None) -> float:
     in this time. Infinite if such a mode is undamped or unstable (the caller
     caps it).
     """
+    sigma, _ = _least_damped(system, lin)
+    return 1.0 / sigma if sigma > 0 else float("inf")
+
+
+#: a mode whose growth rate is below this fraction of its frequency is undamped, not unstable
+#: (the eigenvalues of an undamped mode come out with real parts of rounding size, ~1e-17 of it)
+UNDAMPED_RTOL = 1e-9
+
+
+def unstable(system: System, lin: LinearisedLinks | None = None) -> bool:
+    """Whether the linearised engine has a growing mode (growth rate above ``UNDAMPED_RTOL``
+    times its frequency): oil whip, say, against a rotor merely floating in its clearance, whose
+    undamped mode is not a growth."""
+    sigma, size = _least_damped(system, lin)
+    return sigma < -UNDAMPED_RTOL * size
+
+
+def _least_damped(system: System, lin: LinearisedLinks | None) -> tuple:
+    """``(min(-Re lambda), |lambda|)`` of the least-damped eigenvalue with ``|lambda| >= 2 pi
+    MIN_MODE_HZ``; ``(0, 0)`` if there is none."""
     lin = linearised_links(system) if lin is None else lin
     lam = np.linalg.eigvals(state_matrix(system, lin))
     lam = lam[np.abs(lam) >= 2 * np.pi * MIN_MODE_HZ]
-    sigma = float(np.min(-lam.real)) if len(lam) else 0.0
-    return 1.0 / sigma if sigma > 0 else float("inf")
+    if not len(lam):
+        return 0.0, 0.0
+    i = int(np.argmin(-lam.real))
+    return float(-lam[i].real), float(abs(lam[i]))
 
 
 def unbalance_response(system: System, rpms, nodes, lin: LinearisedLinks | None = None,

@@ -266,6 +266,7 @@ def settling_plan(system: System, max_transient_revolutions=None, decay_time=Non
     and the record less one window.
     """
     from .linearised import decay_time as linearised_decay_time
+    from .linearised import unstable as linearised_unstable
 
     integ = system.case.integration
     n_rev = system.steps_per_revolution
@@ -282,10 +283,15 @@ def settling_plan(system: System, max_transient_revolutions=None, decay_time=Non
     revs_per_second = system.reference_omega / (2 * np.pi)
     max_tr = float(integ.max_transient_revolutions if max_transient_revolutions is None
                    else max_transient_revolutions)
-    # an undamped or unstable linearised mode (a rotor floating in its clearance without gravity:
-    # no contact at the static equilibrium, so no stiffness there) says nothing of the transient;
-    # the lag then comes from the run alone (it grows to a quarter of it, _Plan.lag_at)
-    tau_revs = min(tau * revs_per_second, max_tr + record) if np.isfinite(tau) else 0.0
+    if np.isfinite(tau):
+        tau_revs = min(tau * revs_per_second, max_tr + record)
+    elif linearised_unstable(system):  # a growing mode: no verdict before it has grown (or diverged)
+        tau_revs = max_tr + record
+    else:
+        # an undamped linearised mode (a rotor floating in its clearance without gravity: no
+        # contact at the static equilibrium, so no stiffness there) says nothing of the
+        # transient; the lag then comes from the run alone (it grows to a quarter of it)
+        tau_revs = 0.0
     lag = lag_unit * np.ceil(max(record - window, tau_revs, 1.0) / lag_unit - 1e-9)
     steps = lambda revs: int(round(revs * n_rev))  # noqa: E731
     check = max(1, steps(window) // 3)
