@@ -112,6 +112,9 @@ def test_cross_coupled_stiffness_beyond_the_damping_destabilises_the_rotor(tmp_p
         lam = np.linalg.eigvals(state_matrix(s, linearised_links(s)))
         growth[label] = float(lam.real.max())
     assert growth["small"] < 0.0 < growth["large"]
+    from rotorstudy.solver.linearised import decay_time
+
+    assert decay_time(s) == float("-inf")  # a growing mode, told apart from an undamped one (+inf)
     with pytest.raises(SimulationError, match=r"at 9000.0 rpm: diverged"):
         run_operating_point(s, start_state(s), max_transient_revolutions=3000)
 

@@ -74,10 +74,9 @@ def test_tiny_study_end_to_end(tiny_run):
 def test_the_command_says_what_the_study_reached(tiny_run):
     """The run's own output ends with the steady-state outcome (the tiny study: every sweep's
     speeds, or those without a verdict, named), read from steady_states.csv."""
-    import csv
+    from rotorstudy.io import read_csv
 
-    rows = list(csv.DictReader(l for l in (tiny_run / "results" / "tables" / "steady_states.csv").read_text().splitlines()
-                               if not l.startswith("#")))
+    rows = read_csv(tiny_run / "results" / "tables" / "steady_states.csv")
     proc = tiny(tiny_run, "-j1", "--forcerun=steady_states", "results/tables/steady_states.csv")
     out = proc.stdout + proc.stderr
     assert proc.returncode == 0, out[-3000:]

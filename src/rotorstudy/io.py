@@ -222,7 +222,8 @@ SWEEP_VARIABLES = {
                                                "peak-to-peak"),
     "settle_statistics_residual": Variable(("rpm",), "1", "last steady-state test: largest change of the window "
                                                           "max/min/mean / peak-to-peak"),
-    "decay_time": Variable(("rpm",), "s", "decay time of the least-damped mode of the linearised engine at this speed"),
+    "decay_time": Variable(("rpm",), "s", "decay time of the least-damped mode of the linearised engine at this speed "
+                                          "(inf: an undamped mode, -inf: a growing one)"),
     "lag_revolutions": Variable(("rpm",), "1", "revolutions between the two windows the steady-state test compared"),
     "time_step": Variable(("rpm",), "s", "integration time step used (steps_per_revolution, capped at max_time_step)"),
     "diverged": Variable(("rpm",), None, "the integration diverged at this speed (see attrs divergence_messages)"),

@@ -130,12 +130,11 @@ wildcard_constraints:
 def outcome_summary(path=f"{RES}/tables/steady_states.csv") -> str:
     """One line per study whose sweeps have diverged or unsettled speeds (from the steady-state
     table, when this run has one), or a line saying every speed has a verdict."""
-    import csv
+    from rotorstudy.io import read_csv
 
     if not os.path.exists(path):
         return "rotorstudy: done"
-    with open(path, newline="") as fh:
-        rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
+    rows = read_csv(path)
     bad = [r for r in rows if int(r["diverged"]) or int(r["unsettled"])]
     if not bad:
         return f"rotorstudy: done; every speed of the {len(rows)} sweeps has a steady-state verdict ({path})"

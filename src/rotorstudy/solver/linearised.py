@@ -105,36 +105,25 @@ def decay_time(system: System, lin: LinearisedLinks | None = None) -> float:
 
     ``1 / min(-Re lambda)`` over the eigenvalues of :func:`state_matrix` with
     ``|lambda| >= 2 pi MIN_MODE_HZ``: a transient of that mode falls by ``e``
-    in this time. Infinite if such a mode is undamped or unstable (the caller
-    caps it).
+    in this time. ``+inf`` if that mode is undamped (a rotor floating in its
+    clearance), ``-inf`` if it grows (oil whip, say): a growth rate above
+    ``UNDAMPED_RTOL`` of its frequency. The caller caps it.
     """
-    sigma, _ = _least_damped(system, lin)
-    return 1.0 / sigma if sigma > 0 else float("inf")
+    lin = linearised_links(system) if lin is None else lin
+    lam = np.linalg.eigvals(state_matrix(system, lin))
+    lam = lam[np.abs(lam) >= 2 * np.pi * MIN_MODE_HZ]
+    if not len(lam):
+        return float("inf")
+    least = lam[int(np.argmin(-lam.real))]
+    sigma = float(-least.real)
+    if sigma > 0:
+        return 1.0 / sigma
+    return float("-inf") if sigma < -UNDAMPED_RTOL * abs(least) else float("inf")
 
 
 #: a mode whose growth rate is below this fraction of its frequency is undamped, not unstable
 #: (the eigenvalues of an undamped mode come out with real parts of rounding size, ~1e-17 of it)
 UNDAMPED_RTOL = 1e-9
-
-
-def unstable(system: System, lin: LinearisedLinks | None = None) -> bool:
-    """Whether the linearised engine has a growing mode (growth rate above ``UNDAMPED_RTOL``
-    times its frequency): oil whip, say, against a rotor merely floating in its clearance, whose
-    undamped mode is not a growth."""
-    sigma, size = _least_damped(system, lin)
-    return sigma < -UNDAMPED_RTOL * size
-
-
-def _least_damped(system: System, lin: LinearisedLinks | None) -> tuple:
-    """``(min(-Re lambda), |lambda|)`` of the least-damped eigenvalue with ``|lambda| >= 2 pi
-    MIN_MODE_HZ``; ``(0, 0)`` if there is none."""
-    lin = linearised_links(system) if lin is None else lin
-    lam = np.linalg.eigvals(state_matrix(system, lin))
-    lam = lam[np.abs(lam) >= 2 * np.pi * MIN_MODE_HZ]
-    if not len(lam):
-        return 0.0, 0.0
-    i = int(np.argmin(-lam.real))
-    return float(-lam[i].real), float(abs(lam[i]))
 
 
 def unbalance_response(system: System, rpms, nodes, lin: LinearisedLinks | None = None,
@@ -153,7 +142,7 @@ def unbalance_response(system: System, rpms, nodes, lin: LinearisedLinks | None 
     -------
     ndarray (len(rpms), len(nodes))
     """
-    from ..engine.kinematics import spool_speeds
+    from ..engine.kinematics import RPM, spool_speeds
 
     from ..engine.assembly import linear_bearing_matrices
 
@@ -187,7 +176,7 @@ def unbalance_response(system: System, rpms, nodes, lin: LinearisedLinks | None 
             phasors[names[sp]] = phasors.get(names[sp], 0.0) + X[iy]
         omegas = np.array([speeds[name] for name in phasors])
         out[i] = two_frequency_peak_to_peak(np.array(list(phasors.values())), omegas,
-                                            period, float(rpm) * 2.0 * np.pi / 60.0) if phasors else 0.0
+                                            period, float(rpm) * RPM) if phasors else 0.0
     return out
 
 

@@ -266,7 +266,6 @@ def settling_plan(system: System, max_transient_revolutions=None, decay_time=Non
     and the record less one window.
     """
     from .linearised import decay_time as linearised_decay_time
-    from .linearised import unstable as linearised_unstable
 
     integ = system.case.integration
     n_rev = system.steps_per_revolution
@@ -285,7 +284,7 @@ def settling_plan(system: System, max_transient_revolutions=None, decay_time=Non
                    else max_transient_revolutions)
     if np.isfinite(tau):
         tau_revs = min(tau * revs_per_second, max_tr + record)
-    elif linearised_unstable(system):  # a growing mode: no verdict before it has grown (or diverged)
+    elif tau < 0:  # a growing mode (-inf): no verdict before it has grown (or diverged)
         tau_revs = max_tr + record
     else:
         # an undamped linearised mode (a rotor floating in its clearance without gravity: no
@@ -475,7 +474,6 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
     first = max(plan.record, plan.lag + plan.window)  # samples before the first test
     hist = _History(max(plan.record, plan.max_lag + plan.window), len(dofs))
     newton_total = 0.0
-    eps_peak = 0.0
     done = 0
     work = dict.fromkeys(WORK_COUNTS, 0)
 
@@ -494,9 +492,8 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
     recorded = 0
     while True:
         n = first if recorded == 0 else plan.check
-        rec_q, rec_v, newton, eps, rec_eps, _ = count(advance(system, state, n, dofs))
+        rec_q, rec_v, newton, _, rec_eps, _ = count(advance(system, state, n, dofs))
         newton_total += newton * n
-        eps_peak = max(eps_peak, eps)
         done += n
         recorded += n
         hist.append(rec_q, rec_v, rec_eps)

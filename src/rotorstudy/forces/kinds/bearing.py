@@ -118,8 +118,3 @@ def phase_key(row) -> tuple:
 def forcing(row, omegas, reference_omega) -> tuple:
     """Its ball-pass (varying-compliance) frequency as an order of the reference spool."""
     return "ball pass", row[N_ROLLING] * row[CAGE_RATIO] * omegas[int(row[SPOOL])] / reference_omega
-
-
-def linearised(row, r, k, c) -> tuple:
-    """The cage-averaged contact stiffness; no damping of its own."""
-    return k, np.zeros((2, 2))

@@ -111,7 +111,3 @@ def phase_key(row) -> tuple:
 def forcing(row, omegas, reference_omega) -> tuple:
     """Its blade-passing frequency as an order of the reference spool."""
     return "blade passing", row[N_BLADES] * omegas[int(row[SPOOL])] / reference_omega
-
-
-def linearised(row, r, k, c) -> tuple:
-    return k, np.zeros((2, 2))
