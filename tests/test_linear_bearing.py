@@ -207,3 +207,50 @@ def test_the_linearised_peak_to_peak_of_two_spools_is_that_of_their_sum():
     both = unbalance_response(s, [12000.0], [5], lin)[0, 0]
     own = [unbalance_response(s, [12000.0], [5], lin, spool=sp)[0, 0] for sp in ("rotor1", "rotor2")]
     assert max(own) < both < sum(own)
+
+
+def _friswell_592(tmp_path):
+    """Friswell, Penny, Garvey & Lees, *Dynamics of Rotating Machines* (CUP 2010), Example 5.9.2:
+    a 1.5 m steel shaft of 50 mm in six Timoshenko elements, disks of 280 and 350 mm (70 mm
+    wide, 50 mm bore) at 0.5 and 1 m, on two undamped anisotropic bearings (1 MN/m in x,
+    0.8 MN/m in y) at its ends. E = 211 GPa, G = 81.2 GPa, rho = 7810 kg/m^3."""
+    E, G, rho = 211e9, 81.2e9, 7810.0
+
+    def disk(node, od, width=0.07, bore=0.05):
+        m = rho * np.pi / 4 * (od**2 - bore**2) * width
+        r2 = (od**2 + bore**2) / 4
+        return dict(node=node, mass=float(m), Ip=float(m * r2 / 2), Id=float(m * (3 * r2 + width**2) / 12),
+                    source="Friswell et al. 2010, Example 5.9.2")
+
+    bearing = dict(kxx=1e6, kyy=0.8e6, kxy=0.0, kyx=0.0, cxx=0.0, cyy=0.0, cxy=0.0, cyx=0.0,
+                   source="Friswell et al. 2010, Example 5.9.2")
+    doc = dict(name="Friswell Example 5.9.2", spools=dict(shaft=dict(speed_ratio=1.0, source="one spool")),
+               components=[dict(name="shaft", spool="shaft", nodes=list(range(1, 8)),
+                                material=dict(E=E, nu=float(E / (2 * G) - 1), rho=rho, source="Friswell et al. 2010"),
+                                elements=[dict(length=0.25, od=0.05, id=0.0, source="Friswell et al. 2010")] * 6)],
+               disks=[disk(3, 0.28), disk(5, 0.35)],
+               linear_bearings=[dict(name="b1", nodes=[1, "ground"], **bearing),
+                                dict(name="b2", nodes=["ground", 7], **bearing)])
+    path = tmp_path / "friswell_5_9_2.yaml"
+    path.write_text(yaml.safe_dump(doc))
+    return path
+
+
+@pytest.mark.parametrize("rpm, published_rad_s", [
+    # the textbook's natural frequencies (Hz, 4 digits: 13.16 13.79 40.51 43.66 108.1 114.1 at rest;
+    # 13.10 13.83 38.14 45.72 92.87 128.4 at 4000 rev/min), as ROSS's documented run of the example
+    # prints them in rad/s (docs/examples/example_05_09_02 of petrobras/ross)
+    (0.0, [82.65303734, 86.65811435, 254.52047828, 274.31285391, 679.48903239, 716.78631221]),
+    (4000.0, [82.32547398, 86.86369902, 239.64228361, 287.24958074, 583.48782916, 806.8872843]),
+])
+def test_a_textbook_rotor_on_anisotropic_linear_bearings(tmp_path, rpm, published_rad_s):
+    """A published rotor whose bearings are tabulated coefficients: the modal analysis of the
+    engine file (the linear bearings in it, gyroscopic coupling at 4000 rev/min) gives the
+    textbook's six natural frequencies, and the independent code's, to 1e-8."""
+    from rotorstudy.engine import modal_analysis
+
+    a = assemble(load_engine(_friswell_592(tmp_path)), bearings_linear=True)
+    modes = modal_analysis(a, {"shaft": rpm * np.pi / 30.0})
+    np.testing.assert_allclose(modes.frequency_hz[:6] * 2 * np.pi, published_rad_s, rtol=1e-8)
+    book_hz = {0.0: [13.16, 13.79, 40.51, 43.66, 108.1, 114.1], 4000.0: [13.10, 13.83, 38.14, 45.72, 92.87, 128.4]}[rpm]
+    np.testing.assert_allclose(modes.frequency_hz[:6], book_hz, rtol=6e-4)
