@@ -269,3 +269,19 @@ def test_an_unsettled_cell_of_a_parameter_map_is_not_coloured_as_a_regime():
     assert np.allclose(cells["unsettled"].get_facecolor()[0][:3], 0.8)
     regime = [c for lab, c in cells.items() if lab != "unsettled"]
     assert all(3100.0 not in c.get_offsets()[:, 0] for c in regime)
+
+
+def test_the_results_directory_keeps_other_configs_apart(tmp_path):
+    """results/ for the paper's config alone (or none given); results/<last file's stem> for any
+    other or merged config; the config's own ``results`` key wins."""
+    from pathlib import Path
+
+    from rotorstudy.study.config import results_directory
+
+    ROOT = Path(__file__).resolve().parents[1]
+    paper = ROOT / "config" / "config.yaml"
+    assert results_directory({}, [], ROOT) == "results"
+    assert results_directory({}, [paper], ROOT) == "results"
+    assert results_directory({}, [paper, tmp_path / "changes.yaml"], ROOT) == "results/changes"
+    assert results_directory({}, [tmp_path / "my_study.yaml"], ROOT) == "results/my_study"
+    assert results_directory({"results": "out/a"}, [paper, tmp_path / "b.yaml"], ROOT) == "out/a"

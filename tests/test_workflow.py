@@ -38,6 +38,26 @@ def test_full_default_config_dry_run(tmp_path):
         assert rule in out
 
 
+def _planned_outputs(proc) -> list[str]:
+    lines = (proc.stdout + proc.stderr).splitlines()
+    return [f.strip(",") for line in lines if line.strip().startswith("output:") for f in line.split()[1:]]
+
+
+def test_a_merged_config_writes_apart_from_the_papers_results(tmp_path):
+    """The paper's config with a change merged over it plans every output (its summary tables
+    too) under results/<changes>/, never where the paper's own study writes; the paper's config
+    alone writes to results/."""
+    changes = tmp_path / "changes.yaml"
+    changes.write_text("defaults:\n  integration: {record_revolutions: 64}\n")
+    paper = str(ROOT / "config" / "config.yaml")
+    merged = _planned_outputs(smk("-n", "--directory", str(tmp_path / "w"), "--configfile", paper, str(changes)))
+    assert "results/changes/tables/steady_states.csv" in merged and "results/changes/tables/regimes_vs_paper.md" in merged
+    assert all(f.startswith("results/changes/") for f in merged), [f for f in merged if not f.startswith("results/changes/")]
+    plain = _planned_outputs(smk("-n", "--directory", str(tmp_path / "w"), "--configfile", paper, "--allowed-rules",
+                                 "steady_states", "regimes_vs_paper", "--", "results/tables/steady_states.csv"))
+    assert "results/tables/steady_states.csv" in plain
+
+
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory):
     """The tiny study run inside a project copy (``<copy>/run``), so that it can be moved whole;

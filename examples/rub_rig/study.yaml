@@ -4,6 +4,7 @@
 # stiffness mapped against speed. Not the paper's engine, so no comparison with the paper.
 engine: examples/rub_rig/engine.yaml
 paper: false
+results: results  # in its own working directory (--directory above)
 support_groups:
   soft: {cage_drive: 1.0e7, cage_free: 5.0e7}
 defaults:

@@ -1,5 +1,6 @@
 # A tiny study for the end-to-end workflow test: a few speeds, short records.
 engine: config/engine.yaml
+results: results  # its own working directory (--directory): no paper results to keep apart
 support_groups:
   group1: {cage1: 1.0e8, cage2: 2.5e7, cage3: 2.5e7, cage4: 2.5e7, cage5: 1.0e8, cage6: 2.5e7}
   group2: {cage1: 5.0e7, cage2: 1.5e7, cage3: 1.5e7, cage4: 1.0e7, cage5: 5.0e7, cage6: 1.5e7}

@@ -6,8 +6,8 @@ import sys
 
 import numpy as np
 
-from rotorstudy.study.config import (ConfigError, all_studies, branches, case_dict, chunk_ids, chunk_speeds, sfd_case_dict,
-                              sfd_variants, speed_grid, sweep_settings, validate_config)
+from rotorstudy.study.config import (ConfigError, all_studies, branches, case_dict, chunk_ids, chunk_speeds, results_directory,
+                              sfd_case_dict, sfd_variants, speed_grid, sweep_settings, validate_config)
 
 from rotorstudy.yamlio import numbers_as_floats
 
@@ -48,7 +48,7 @@ def code(script):
 
 
 ENGINE = os.path.normpath(str(HERE / config["engine"]))
-RES = "results"
+RES = results_directory(config, workflow.overwrite_configfiles, ROOT)  # results/ for the paper's config alone
 STUDIES = all_studies(config)  # the bifurcation studies and those the parameter maps expand into
 FIGURES = [fig for spec in config["studies"].values() for fig in spec["figures"]]
 
@@ -79,10 +79,10 @@ def previous_chunk(study, branch, chunk):
     """The chunk a chained chunk starts from (the one before it in its direction), or none; a
     study or chunk that the config does not have is refused."""
     if study not in STUDIES:
-        raise ValueError(f"results/sweeps/{study}/...: no study {study!r}; allowed: {', '.join(STUDIES)}")
+        raise ValueError(f"{RES}/sweeps/{study}/...: no study {study!r}; allowed: {', '.join(STUDIES)}")
     ids = chunk_ids(config, study)
     if chunk not in ids or branch not in branches(config, study):
-        raise ValueError(f"results/sweeps/{study}/{branch}_chunk{chunk}.nc: no such chunk; allowed: "
+        raise ValueError(f"{RES}/sweeps/{study}/{branch}_chunk{chunk}.nc: no such chunk; allowed: "
                          f"{', '.join(branches(config, study))} chunks {ids[0]}-{ids[-1]}")
     if chunk == 0 or sweep_settings(config, study).get("chunk_start", "chained") != "chained":
         return []

@@ -23,6 +23,9 @@ $defs:
       chunk_start: {enum: [chained, static]}
 properties:
   engine: {type: string}
+  # where the study writes, relative to the working directory (default: results/ for the paper's
+  # config alone, results/<name of the last config file>/ for any other or merged config)
+  results: {type: string, pattern: "^[A-Za-z0-9_][A-Za-z0-9_.-]*(/[A-Za-z0-9_][A-Za-z0-9_.-]*)*$"}
   paper:
     description: >
       draw the outputs that compare with the paper (Table 3, Fig 7, the critical speeds, regimes_vs_paper.md);

@@ -30,6 +30,26 @@ def deep_merge(base: dict, over: dict) -> dict:
     return out
 
 
+#: the paper's study config, relative to the project root
+PAPER_CONFIG = Path("config") / "config.yaml"
+
+
+def results_directory(config: dict, config_files, root) -> str:
+    """The directory a study writes its results to, relative to the working directory.
+
+    The config's ``results`` key when it has one; ``results`` for the paper's config alone
+    (``config_files`` empty or ``config/config.yaml`` of the project at ``root``); otherwise
+    ``results/<stem of the last config file>``, so that another study, or the paper's with
+    changes merged over it, never overwrites the paper's results and summary tables.
+    """
+    if "results" in config:
+        return str(config["results"])
+    files = [Path(f) for f in config_files]
+    if not files or (len(files) == 1 and files[0].resolve() == (Path(root) / PAPER_CONFIG).resolve()):
+        return "results"
+    return f"results/{files[-1].stem}"
+
+
 #: the most speeds one sweep may have (a typo guard: rpm_step 0.01 would build millions of jobs' speeds)
 MAX_SWEEP_SPEEDS = 20000
 
