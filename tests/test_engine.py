@@ -199,3 +199,38 @@ def test_linearised_critical_speed_matches_a_nonlinear_run_up(engine_path):
     ds = sweep_chunk(dict(case_keys, engine=str(engine_path), record_nodes=[5]), rpms, 1200.0, "run-up")
     peak = resonance_peak(rpms, ds["peak_to_peak"].sel(node=5, direction="y").values)
     assert peak == pytest.approx(estimate, rel=0.05)
+
+
+def test_the_engine_drawing_seats_every_bearing_and_states_the_model_masses(paper_engine):
+    """engine_geometry.png: each bearing's inner ring reaches down to its journal (it was drawn
+    from the raceway, clear of the shaft), and the title's shaft and disk masses are those of the
+    model's mass matrices, which the README quotes."""
+    import re
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.patches import Rectangle
+
+    from rotorstudy.plots import _outer_radius, engine_geometry_figure
+
+    e = paper_engine
+    fig = engine_geometry_figure(e)
+    ax = fig.axes[0]
+    for b in e.bearings:
+        z = e.node_z[b.rotor] * 1e3
+        mine = [p for p in ax.patches if isinstance(p, Rectangle) and abs(p.get_x() + p.get_width() / 2 - z) < 1e-6
+                and p.get_zorder() == 3 and p.get_y() >= 0]
+        assert min(p.get_y() for p in mine) == pytest.approx(_outer_radius(e, b.rotor) * 1e3), b.name
+        assert max(p.get_y() + p.get_height() for p in mine) == pytest.approx(b.r_outer * 1e3), b.name
+    a = assemble(e)
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    quoted = [float(x) for x in re.findall(r"\((\d+\.\d) kg of shaft\s+for (\d+\.\d) kg of disks\)", readme)[0]]
+    quoted += [float(x) for x in re.findall(r"\((\d+\.\d) kg for (\d+\.\d) kg\s+of disks\)", readme)[0]]
+    model = []
+    for c in e.components[:2]:
+        idx = [a.dofs.index(n, "x") for n in c.nodes]
+        model += [float(a.M[np.ix_(idx, idx)].sum()) - sum(d.mass for d in e.disks if d.node in c.nodes),
+                  sum(d.mass for d in e.disks if d.node in c.nodes)]
+        assert f"{c.name}: shaft {model[-2]:.1f} kg + disks {model[-1]:.1f} kg" in ax.get_title()
+    np.testing.assert_allclose(quoted, model, atol=0.05)

@@ -383,15 +383,23 @@ def _outer_radius(engine, node: int) -> float:
     return max(el.od for el in els) / 2.0
 
 
+def _translational_mass(element) -> float:
+    """The mass (kg) an element's mass matrix gives a rigid translation along x."""
+    u = np.array([1.0 if d == "x" else 0.0 for _, d in element.dofs])
+    return float(u @ element.M() @ u)
+
+
 def engine_geometry_figure(engine, rho_disk: float = 8240.0):
     """Both rotors, the housings and the casing in axial section, drawn to scale.
 
     Beams are drawn as their wall (outer to inner radius) above and below the
     axis; a disk as a rectangle of the radius of a uniform thin disk with its
     polar inertia, ``r = sqrt(2 Ip / m)``, and the thickness that gives its
-    mass at ``rho_disk`` (kg/m^3); a bearing as a square at the shaft's
-    surface, an SFD as a bar over it, springs (squirrel cages, struts, mounts)
-    as lines between the nodes they join, ground as hatching.
+    mass at ``rho_disk`` (kg/m^3); a bearing as its inner ring (journal to
+    inner raceway) and its rolling elements (to the outer raceway); an SFD as
+    a bar over it; springs (squirrel cages, struts, mounts) as lines between
+    the nodes they join; ground as hatching. The title gives each rotor's
+    shaft and disk masses as the model has them (its mass matrices).
     """
     from matplotlib.patches import Rectangle
 
@@ -429,10 +437,13 @@ def engine_geometry_figure(engine, rho_disk: float = 8240.0):
     for b in engine.bearings:
         z = engine.node_z[b.rotor] * mm
         ring_r[b.ring] = b.r_outer
-        for sign in (1, -1):  # inner to outer ring radius: a shaft that does not fit shows through it
-            lo = b.r_inner * mm if sign > 0 else -b.r_outer * mm
-            ax.add_patch(Rectangle((z - 5, lo), 10, (b.r_outer - b.r_inner) * mm, facecolor="gold", edgecolor="k",
-                                   lw=0.6, zorder=3, alpha=0.9))
+        seat = _outer_radius(engine, b.rotor)  # the inner ring sits on the journal (the loader: seat <= r_inner)
+        for sign in (1, -1):
+            # the inner ring from the journal to its raceway, then the rolling elements to the outer raceway
+            for r0, r1, colour in ((seat, b.r_inner, "khaki"), (b.r_inner, b.r_outer, "gold")):
+                lo = r0 * mm if sign > 0 else -r1 * mm
+                ax.add_patch(Rectangle((z - 5, lo), 10, (r1 - r0) * mm, facecolor=colour, edgecolor="k",
+                                       lw=0.6, zorder=3, alpha=0.9))
         ax.annotate(b.name.replace("bearing", "B"), (z, b.r_outer * mm), xytext=(0, 2), textcoords="offset points",
                     ha="center", fontsize=7)
     for f in engine.sfds:
@@ -441,7 +452,8 @@ def engine_geometry_figure(engine, rho_disk: float = 8240.0):
         for sign in (1, -1):
             ax.plot([z - f.length / 2 * mm, z + f.length / 2 * mm], [sign * r * mm] * 2, color="tab:orange", lw=3.0)
     ax.plot([], [], color="tab:orange", lw=3, label="SFD (oil film)")
-    ax.plot([], [], "s", color="gold", mec="k", label="rolling bearing (inner to outer ring)")
+    ax.plot([], [], "s", color="khaki", mec="k", label="bearing inner ring (journal to raceway)")
+    ax.plot([], [], "s", color="gold", mec="k", label="rolling elements (inner to outer raceway)")
     ax.plot([], [], "s", color="0.4", alpha=0.6, label="disk (node id), radius sqrt(2 Ip / m)")
     ground_y = -0.62 * max((el.od for c in engine.components for el in c.elements), default=0.3) * mm - 25
     for s in engine.springs:
@@ -466,8 +478,8 @@ def engine_geometry_figure(engine, rho_disk: float = 8240.0):
     for c in engine.components:
         if c.spool is None:
             continue
-        m = sum(el.rho * np.pi / 4 * (el.od**2 - el.id_**2) * el.length for el in c.elements)
-        md = sum(d.mass for d in engine.disks if d.node in c.nodes)
+        m = sum(_translational_mass(el) for el in c.elements)
+        md = sum(_translational_mass(d) for d in engine.disks if d.node in c.nodes)
         masses.append(f"{c.name}: shaft {m:.1f} kg + disks {md:.1f} kg")
     ax.set_title(f"{engine.name}: drawn to scale from {Path(engine.path).name}\n" + "; ".join(masses), fontsize=9)
     ax.autoscale_view()
