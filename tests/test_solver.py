@@ -423,8 +423,28 @@ def test_run_reports_progress_to_a_pipe(tmp_path):
                            "-o", str(tmp_path / "o.nc")], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr[-2000:]
     lines = proc.stdout.splitlines()
+    assert lines[0].startswith("rotorstudy run ") and "loading the solver" in lines[0]  # before the imports
     assert any(l.startswith("case 'rig' at 6000 rpm: static equilibrium, then integrating") for l in lines)
     assert any("time step" in l and "steps per revolution" in l for l in lines)
+
+
+def test_the_minimum_transient_reports_its_progress(tmp_path):
+    """A case with `min_transient_revolutions` reports progress through that phase too (it ran
+    as one block before, with nothing to show until its first test): at every test interval,
+    residuals NaN (no test yet), then at every test."""
+    case_file = tmp_path / "rig.yaml"
+    case_file.write_text(f"engine: {DATA / 'single_rotor.yaml'}\nname: rig\nunbalance: [{{node: 3, value: 1.0e-5}}]\n"
+                         "integration: {min_transient_revolutions: 40, max_transient_revolutions: 80}\nrecord_nodes: [3]\n")
+    from rotorstudy.solver import build_system, load_case, run_operating_point
+
+    calls = []
+    system = build_system(load_case(case_file), 6000.0)
+    run_operating_point(system, progress=lambda *a: calls.append(a))
+    early = [c for c in calls if np.isnan(c[2])]
+    assert len(early) >= 4, calls
+    assert early[-1][0] == pytest.approx(40.0, abs=1.0 / system.steps_per_revolution)
+    assert [c[0] for c in early] == sorted(c[0] for c in early)
+    assert all(np.isfinite(c[2]) for c in calls[len(early):]) and len(calls) > len(early)
 
 
 def test_integration_options_are_typed_checked_once_and_shared_unchanged(tmp_path):

@@ -103,6 +103,7 @@ def check_output(path, inputs=(), suffix=None) -> Path:
 
 
 def _cmd_run(args) -> int:
+    print(f"rotorstudy run {args.case} at {args.speed:g} rpm: loading the solver...", flush=True)
     from .io import write_netcdf
     from .solver import load_case
     from .study.sweep import operating_point
@@ -119,8 +120,11 @@ def _cmd_run(args) -> int:
     last = [time.monotonic()]
 
     def bar(transient, cap, orbit, stats):
-        text = (f"transient {transient:5.0f}/{cap:.0f} revolutions, residuals {orbit:.2g} / {stats:.2g} "
-                f"(settled when both stay below {tol:g})")
+        if orbit == orbit:
+            text = (f"transient {transient:5.0f}/{cap:.0f} revolutions, residuals {orbit:.2g} / {stats:.2g} "
+                    f"(settled when both stay below {tol:g})")
+        else:  # the minimum transient, before any test
+            text = f"transient {transient:5.0f}/{cap:.0f} revolutions (integration.min_transient_revolutions; no test yet)"
         if tty:
             done = int(30 * min(transient / cap, 1.0)) if cap > 0 else 30
             print(f"\r  [{'#' * done}{'.' * (30 - done)}] {text}", end="", flush=True)

@@ -457,7 +457,8 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
         linearised engine at this speed).
     progress : callable, optional
         Called after every test as ``progress(transient, cap, orbit, statistics)``
-        (revolutions so far and at most; the two residuals).
+        (revolutions so far and at most; the two residuals), and after every test interval
+        of the ``min_transient_revolutions`` phase (residuals NaN: no test yet).
 
     Returns
     -------
@@ -482,9 +483,13 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
             work[k] += run.work[k]
         return run
 
-    if plan.min_transient > 0:
-        count(advance(system, state, plan.min_transient))
-        done = plan.min_transient
+    while done < plan.min_transient:  # in blocks of the test interval, each reported (no test yet)
+        n = min(plan.check, plan.min_transient - done)
+        count(advance(system, state, n))
+        done += n
+        if progress is not None:
+            progress(done / system.steps_per_revolution, plan.max_transient / system.steps_per_revolution,
+                     float("nan"), float("nan"))
     tests = []  # (steps done, orbit residual, statistics residual, window statistics) of every test
     residual = stat_residual = float("nan")
     lag = plan.lag
