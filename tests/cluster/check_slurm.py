@@ -30,16 +30,26 @@ for study in ("norub", "rub"):
         np.testing.assert_array_equal(a[var].values, b[var].values)
 print("SLURM and local gathered datasets are equal")
 
-# an injected bad case: a negative SFD clearance in one study fails its chunk jobs on SLURM
-bad = run_dir / "bad.yaml"
-bad.write_text(TINY.read_text().replace("case: {rub: {enabled: true, k_c: 1.0e9}}",
-                                        "case: {rub: {enabled: true, k_c: 1.0e9}, sfd: {clearance: -1.0}}"))
-work = run_dir / "bad"
+# a failure that only a job can have: the rub study's chunks need far more than the one-minute
+# time limit they are given (20000 revolutions of transient at 1024 steps each), so SLURM ends
+# their jobs; the run fails and names their logs, SLURM's log says why, and the other study completes
+slow = run_dir / "slow.yaml"
+text = TINY.read_text()
+rub_case = "case: {rub: {enabled: true, k_c: 1.0e9}}"
+assert rub_case in text, "the tiny config's rub study changed: update this check"
+slow.write_text(text.replace(rub_case, (
+    "case: {rub: {enabled: true, k_c: 1.0e9}, integration: {steps_per_revolution: 1024, "
+    "min_transient_revolutions: 20000, max_transient_revolutions: 20000}}\n"
+    "    sweep: {first_max_transient_revolutions: 20000}"), 1))
+work = run_dir / "slow"
 work.mkdir()
-p = smk(work, "--keep-going", *slurm_args, "results/sweeps/norub.nc", "results/sweeps/rub.nc", config=bad)
+p = smk(work, "--keep-going", *slurm_args, "--set-resources", "sweep_chunk:runtime=1", "--",
+        "results/sweeps/norub.nc", "results/sweeps/rub.nc", config=slow)
 out = p.stdout + p.stderr
-assert p.returncode != 0
-assert "sweep_chunk" in out and "logs/sweep_chunk/rub" in out, out[-3000:]
-assert (work / "results" / "sweeps" / "norub.nc").exists()  # the other study's outputs survive
+assert p.returncode != 0, out[-3000:]
+assert "Error in rule sweep_chunk" in out and "logs/sweep_chunk/rub" in out, out[-3000:]
+assert (work / "results" / "sweeps" / "norub.nc").exists(), out[-3000:]  # the other study completes
 assert not (work / "results" / "sweeps" / "rub.nc").exists()
-print("the failing SLURM job is reported with its log path; the other jobs' outputs survive")
+slurm_logs = [f for f in (work / ".snakemake" / "slurm_logs").rglob("*.log") if "rub" in str(f.parent)]
+assert any("TIME LIMIT" in f.read_text() for f in slurm_logs), [f.read_text()[-500:] for f in slurm_logs]
+print("a job over its time limit is ended by SLURM and reported with its log; the other study completes")

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# End-to-end SLURM test on this machine (opt-in: `make test-slurm` or RUN_SLURM=1 in .ci/run).
+# End-to-end SLURM test on this machine (`make test-slurm`; .ci/run runs it when the workflow, the
+# profiles or this test changed since its last green run, tests/cluster/last_passed).
 # Installs Debian's slurmctld, slurmd, slurm-client and munge, starts a one-node cluster on
 # 127.0.0.1, runs the tiny study through `--executor slurm`, checks that its gathered datasets
-# equal those of a local run, checks that an injected bad case fails with its log path reported
-# while the other jobs' outputs survive, and stops the daemons it started.
+# equal those of a local run, checks that a job over its SLURM time limit fails with its log path
+# reported while the other study completes, and stops the daemons it started.
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
 PY="${PY:-$ROOT/.venv/bin/python}"
@@ -57,3 +58,5 @@ SLURM_ARGS=(--executor slurm --jobs 4 --slurm-status-command squeue --slurm-no-a
             --default-resources slurm_partition=test runtime=20 mem_mb=1000 --latency-wait 10)
 "$PY" "$ROOT/tests/cluster/check_slurm.py" "$RUN" "${SLURM_ARGS[@]}"
 echo "SLURM end-to-end: 2 passed, 0 failed"
+# what .ci/run compares: commit this file with the change that was tested
+bash "$ROOT/tests/cluster/inputs_hash.sh" > "$ROOT/tests/cluster/last_passed"
