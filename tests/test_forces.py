@@ -72,6 +72,32 @@ def test_sfd_damping_matrix_is_velocity_jacobian():
     assert np.allclose(-jac, [[dxx, dxy], [dxy, dyy]], rtol=1e-6)
 
 
+@pytest.mark.parametrize("eps, phi, vdir", [(0.0, 0.0, 0.3), (0.02, 1.0, -2.0), (0.3, -0.4, 2.9), (0.6, 2.0, 0.1),
+                                             (0.8, -2.5, -1.2), (0.9, 0.7, 2.2)])
+def test_sfd_position_stiffness_is_the_position_jacobian(eps, phi, vdir):
+    """The film's position stiffness (for the exact tangent of a step) is ``-dF/dx`` of the
+    closed-form force to 1e-7 (central differences of 1e-5 C, whose own error is below that),
+    and of the independent quadrature of the film pressure to 1e-5; symmetric; zero without squeeze."""
+    from rotorstudy.forces.sfd import sfd_film_stiffness
+
+    C = SFD["clearance"]
+    x, y = eps * C * math.cos(phi), eps * C * math.sin(phi)
+    vx, vy = 0.05 * math.cos(vdir), 0.05 * math.sin(vdir)
+    scale = SFD["mu"] * SFD["radius"] * SFD["length"] ** 3 / C**3
+    k = np.array(sfd_film_stiffness(x, y, vx, vy, scale, 1.0 / C)).reshape(2, 2)
+    h = 1e-5 * C
+    fd = np.zeros((2, 2))
+    ref = np.zeros((2, 2))
+    for c, (dx, dy) in enumerate([(h, 0.0), (0.0, h)]):
+        fd[:, c] = -(np.array(sfd_force(x + dx, y + dy, vx, vy, **SFD)) - np.array(sfd_force(x - dx, y - dy, vx, vy, **SFD))) / (2 * h)
+        ref[:, c] = -(np.array(sfd_force_reference(x + dx, y + dy, vx, vy, **SFD))
+                      - np.array(sfd_force_reference(x - dx, y - dy, vx, vy, **SFD))) / (2 * h)
+    assert np.abs(k - fd).max() <= 1e-7 * np.abs(fd).max()
+    assert np.abs(k - ref).max() <= 1e-5 * np.abs(ref).max()
+    assert k[0, 1] == k[1, 0]
+    assert sfd_film_stiffness(x, y, 0.0, 0.0, scale, 1.0 / C) == (0.0, 0.0, 0.0, 0.0)
+
+
 def test_sfd_at_full_eccentricity_reports_nan_and_public_function_refuses():
     C = SFD["clearance"]
     out = sfd_kernel(C, 0.0, 0.0, 0.1, *SFD.values())

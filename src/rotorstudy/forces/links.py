@@ -41,7 +41,7 @@ LINEAR = linear_bearing.KIND
 KIND_NAMES = {k.KIND: k.NAME for k in kinds.KINDS}
 
 __all__ = ["BEARING", "SFD", "RUB", "LINEAR", "N_PARAMS", "PHASE_SOURCE", "element_count", "share_phases",
-           "direction_table", "link_phases", "link_forces", "link_forces_at"]
+           "direction_table", "link_phases", "link_forces", "link_forces_at", "link_jacobians"]
 
 
 def element_count(kind: int, row) -> int:
@@ -173,3 +173,23 @@ def link_forces_at(r, rd, t, kinds, params, omegas, angle0, dirs, phase, g, kmat
     """One evaluation at time ``t``: :func:`link_phases` then :func:`link_forces`."""
     link_phases(t, kinds, params, omegas, angle0, phase)
     return link_forces(r, rd, phase, kinds, params, omegas, dirs, g, kmat, dmat)
+
+
+@njit(cache=True, _nrt=False)
+def link_jacobians(r, rd, phase, kinds, params, omegas, dirs, g, kmat, dmat):
+    """:func:`link_forces` with the complete derivatives: ``kmat = -dg/dr`` and ``dmat =
+    -dg/drd`` of every link, the SFD films' position stiffness included (the Newton matrix of a
+    step leaves it out; the exact tangent of a step needs it). Writes all of ``kmat`` and
+    ``dmat``; returns the largest SFD eccentricity ratio."""
+    for l in range(kinds.shape[0]):
+        for i in range(2):
+            for j in range(2):
+                kmat[l, i, j] = 0.0
+                dmat[l, i, j] = 0.0
+    eps_max = link_forces(r, rd, phase, kinds, params, omegas, dirs, g, kmat, dmat)
+    for l in range(kinds.shape[0]):
+        if kinds[l] == SFD:
+            m = kmat[l]
+            m[0, 0], m[0, 1], m[1, 0], m[1, 1] = sfd.link_stiffness(r[2 * l], r[2 * l + 1], rd[2 * l], rd[2 * l + 1],
+                                                                    params[l])
+    return eps_max

@@ -235,6 +235,48 @@ def sfd_film(x, y, vx, vy, scale, inv_clearance):
     return fx, fy, dxx, dxy, dyy, eps
 
 
+#: Gauss-Legendre rule on the film half for the film's position stiffness (:func:`sfd_film_stiffness`)
+STIFFNESS_NODES = 64
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(STIFFNESS_NODES)
+
+
+@njit(cache=True)
+def sfd_film_stiffness(x, y, vx, vy, scale, inv_clearance):
+    """The film force's position stiffness ``K = -dF/dx`` (N/m): ``(kxx, kxy, kyx, kyy)``.
+
+    With ``F = -D(x) v`` and the film half fixed by the velocity direction (the boundary terms
+    vanish, ``p = 0`` there), ``K_ac = 3 scale / C int n_a n_c (n . v) / h^4 dt`` over the half
+    ``|t - psi| < pi/2``, ``h = 1 - (x cos t + y sin t) / C``; symmetric. The integrand is
+    analytic on the half, and a 64-point Gauss-Legendre rule gives it to rounding up to
+    ``eps`` 0.9 (1e-9 relative at 0.97). Not used by the step's Newton solve (its matrix omits
+    it, a chord): by the exact tangent of a step (:mod:`rotorstudy.solver.tangent`).
+    """
+    v, cpsi, spsi = _polar(vx, vy)
+    if v == 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    psi = math.atan2(spsi, cpsi)
+    kxx = 0.0
+    kxy = 0.0
+    kyy = 0.0
+    for i in range(_GL_X.shape[0]):
+        t = psi + 0.5 * math.pi * _GL_X[i]
+        c = math.cos(t)
+        s = math.sin(t)
+        h = 1.0 - inv_clearance * (x * c + y * s)
+        w = _GL_W[i] * (c * vx + s * vy) / (h * h * h * h)
+        kxx += w * c * c
+        kxy += w * c * s
+        kyy += w * s * s
+    f = 1.5 * math.pi * scale * inv_clearance  # 3 scale / C times the half-length pi / 2 of the rule
+    return f * kxx, f * kxy, f * kxy, f * kyy
+
+
+@njit(cache=True, _nrt=False)
+def link_stiffness(x, y, vx, vy, p):
+    """:func:`sfd_film_stiffness` of a link with row ``p``."""
+    return sfd_film_stiffness(x, y, vx, vy, p[SCALE], p[INV_CLEARANCE])
+
+
 def sfd_force(x, y, vx, vy, *, mu, radius, length, clearance):
     """Short-bearing, pi-film (half-Sommerfeld) squeeze-film force on the ring (eqs 6-10).
 

@@ -52,6 +52,25 @@ def engine_flow(system, angles, newton_tol: float = FLOW_NEWTON_TOL):
     return flow, steps
 
 
+def engine_flow_jvp(system, angles, newton_tol: float = FLOW_NEWTON_TOL):
+    """The flow map of :func:`engine_flow` with its exact derivative (:mod:`.tangent`):
+    ``jvp(x, dX) -> (Phi(x), dX dPhi/dx^T)`` for the rows of ``dX`` (k, 2n), the tangent of the
+    consistent acceleration at the section included; one run carries all k vectors."""
+    steps = forcing_period_steps(system)
+    angles = np.asarray(angles, float).copy()
+    n = system.n
+
+    def jvp(x, dX):
+        dX = np.atleast_2d(np.asarray(dX, float))
+        st = section_state(system, x, angles)
+        dq, dv = dX[:, :n].copy(), dX[:, n:].copy()
+        da = np.atleast_2d(system.acceleration_tangent(st.q, st.v, angles, dq, dv))
+        advance(system, st, steps, newton_tol=newton_tol, tangent=(dq, dv, da))
+        return np.concatenate([st.q, st.v]), np.hstack([dq, dv])
+
+    return jvp
+
+
 def engine_scale(system, x) -> np.ndarray:
     """A scale for engine states: the largest displacement magnitude of ``x`` for every
     displacement, and that times the reference spool's angular speed for every velocity."""
@@ -89,5 +108,5 @@ def orbit_record(system, angles, x, dofs, velocities: bool = False):
     return (run.rec_q, run.rec_v) if velocities else run.rec_q
 
 
-__all__ = ["engine_problem", "engine_flow", "engine_scale", "forcing_period_steps", "orbit_record", "section_state",
+__all__ = ["engine_problem", "engine_flow", "engine_flow_jvp", "engine_scale", "forcing_period_steps", "orbit_record", "section_state",
            "FLOW_NEWTON_TOL"]

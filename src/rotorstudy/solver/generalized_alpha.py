@@ -44,10 +44,11 @@ import numpy as np
 from numba import njit
 
 from ..forces.links import link_forces, link_phases
-from .linear_step import (_BLAS_BLOCK, _add_columns, _add_link_loads, _block_solve, _block_solve_blas, _effective_product,
-                          linear_response_fused, linear_rhs)
+from .linear_step import (_BLAS_BLOCK, _block_solve, _block_solve_blas, _effective_product, link_predictors,
+                          linear_response_fused, linear_rhs, update_state)
 from .link_solve import (BOUND_EXCEEDED, CHECK_EVERY, NEWTON_FAILED, NONFINITE, OK, SFD_CONTACT, NewtonOptions,
-                         _affine_product, _gather, link_solve, newton_work)
+                         _gather, link_solve, newton_work)
+from .tangent import tangent_start, tangent_step, tangent_work
 
 __all__ = ["BOUND_EXCEEDED", "NEWTON_FAILED", "NONFINITE", "OK", "SFD_CONTACT", "LinearStructure", "LinkTable", "Loads",
            "NewtonOptions", "Recording", "generalized_alpha_run"]
@@ -92,38 +93,6 @@ def _scheme(dt, rho_inf):
 
 
 @njit(cache=True, _nrt=False)
-def _link_predictors(links, fused, q_lin, q_hat, v_hat, g_scaled, r_lin, r_hat, rd_hat):
-    """``r_lin = B^T q_lin`` (fused: ``+ S alpha_f / (1 - alpha_f) g0``, as ``B^T P = S``) and the
-    link coordinates' Newmark predictors."""
-    _gather(q_lin, links.dof_a, links.dof_b, r_lin)
-    if fused:
-        _affine_product(r_lin, links.S, g_scaled, r_lin)
-    _gather(q_hat, links.dof_a, links.dof_b, r_hat)
-    _gather(v_hat, links.dof_a, links.dof_b, rd_hat)
-
-
-@njit(cache=True, _nrt=False)
-def _update_state(q, v, a, sc, fused, links, g, g_scaled, q_lin, q_hat, v_hat, aq, rhs):
-    """``q1 = q_lin + P g1`` (fused: ``+ alpha_f / (1 - alpha_f) P g0``), the Newmark updates of
-    ``a`` and ``v``, and (sparse form) ``A q1 = rhs + B g1`` for the next step's history."""
-    if fused:
-        for i in range(g.shape[0]):
-            g_scaled[i] += g[i]
-        _add_columns(links.PT, links.p_ranges, g_scaled, q_lin)
-    else:
-        _add_columns(links.PT, links.p_ranges, g, q_lin)
-        for i in range(q.shape[0]):
-            aq[i] = rhs[i]
-        _add_link_loads(aq, 1.0, g, links.dof_a, links.dof_b)
-    cq, dt, gamma = sc.cq, sc.dt, sc.gamma
-    for i in range(q.shape[0]):
-        acc = q_lin[i]
-        q[i] = acc
-        a[i] = cq * (acc - q_hat[i])
-        v[i] = v_hat[i] + dt * gamma * a[i]
-
-
-@njit(cache=True, _nrt=False)
 def _guard(r, bound):
     """``BOUND_EXCEEDED`` (or ``NONFINITE``) if a link coordinate left its bound, else ``OK``."""
     for i in range(r.shape[0]):
@@ -145,15 +114,20 @@ def _record(record, n_rec, q, v, eps):
 
 
 @njit(cache=True)
-def generalized_alpha_run(q, v, a, t0, dt, n_steps, rho_inf, linear, loads, links, record, newton):
+def generalized_alpha_run(q, v, a, t0, dt, n_steps, rho_inf, linear, loads, links, record, newton, tangent, linear0,
+                          loads0):
     """Advance ``n_steps`` steps from ``(q, v, a)`` at ``t0`` (m, m/s, m/s^2), in place.
 
     ``dt``: the time step, s; ``rho_inf``: the spectral radius at infinite frequency, 0-1
     (1: the trapezoidal rule); ``linear``, ``loads``, ``links``, ``record``, ``newton``: a
     :class:`LinearStructure`, :class:`Loads`, :class:`LinkTable`, :class:`Recording` and
-    :class:`NewtonOptions`. Each step: predict, the linear response ``q_lin`` (sparse or
-    fused form, :mod:`.linear_step`), the Newton solve of the link coordinates
-    (:func:`~.link_solve.link_solve`), the state update, the divergence guard, the record.
+    :class:`NewtonOptions`; ``tangent`` a :class:`~.tangent.Tangent` whose vectors are advanced
+    with the state, in place (its exact tangent, :mod:`.tangent`; none: ``no_tangent``), and
+    ``linear0``, ``loads0`` the structure and loads without loads that they see
+    (:func:`~.tangent.zero_loads`). Each
+    step: predict, the linear response ``q_lin`` (sparse or fused form, :mod:`.linear_step`), the
+    Newton solve of the link coordinates (:func:`~.link_solve.link_solve`), the state update, the
+    divergence guard, the record, the tangent.
     The work arrays are allocated here and handed to the phases as arrays, and the phases run
     without Numba's runtime: in this function, which has it (allocation, the BLAS block solve),
     a named tuple's array read or an array passed to a function with the runtime costs
@@ -182,6 +156,8 @@ def generalized_alpha_run(q, v, a, t0, dt, n_steps, rho_inf, linear, loads, link
     # the Newton matrix is not factored yet, the contraction 0.5 until measured, measured long ago
     memory = np.array([0.0, 0.5, float(CHECK_EVERY)])
     phase = np.zeros((nl, 2))
+    n_tan = tangent.dq.shape[0]
+    tw, jw = tangent_work(n if n_tan > 0 else 0, m2 if n_tan > 0 else 0, nl if n_tan > 0 else 0)
     n_rec = 0
     newton_total = 0
     evaluations = 0
@@ -196,6 +172,8 @@ def generalized_alpha_run(q, v, a, t0, dt, n_steps, rho_inf, linear, loads, link
     g_prev[:] = g
     if not fused:
         _effective_product(linear.h_ptr, linear.h_idx, linear.a_val, q, aq)
+    if n_tan > 0:
+        tangent_start(tangent, linear, links, fused, r, rd, phase, jw)
 
     for step in range(n_steps):
         t_0 = t0 + step * dt
@@ -224,7 +202,7 @@ def generalized_alpha_run(q, v, a, t0, dt, n_steps, rho_inf, linear, loads, link
                 _block_solve_blas(blk_start, blk_inv, rhs, q_lin, xb, yb)
             else:
                 _block_solve(blk_start, blk_inv, rhs, q_lin)
-        _link_predictors(links, fused, q_lin, q_hat, v_hat, g_scaled, r_lin, r_hat, rd_hat)
+        link_predictors(links, fused, q_lin, q_hat, v_hat, g_scaled, r_lin, r_hat, rd_hat)
         link_phases(t1, kinds, params, omegas, angle0, phase)
         status, updates, evals, facts, eps = link_solve(r, r_lin, r_hat, rd_hat, sc.cv, links, g, g_prev, phase,
                                                         newton, nw, memory)
@@ -234,10 +212,12 @@ def generalized_alpha_run(q, v, a, t0, dt, n_steps, rho_inf, linear, loads, link
         eps_peak = max(eps_peak, eps)
         if status != OK:
             return status, step, newton_total, eps_peak, evaluations, factorizations
-        _update_state(q, v, a, sc, fused, links, g, g_scaled, q_lin, q_hat, v_hat, aq, rhs)
+        update_state(q, v, a, sc, fused, links, g, g_scaled, q_lin, q_hat, v_hat, aq, rhs)
         status = _guard(r, bound)
         if status != OK:
             return status, step + 1, newton_total, eps_peak, evaluations, factorizations
         if record.every > 0 and (step + 1) % record.every == 0:
             n_rec = _record(record, n_rec, q, v, eps)
+        if n_tan > 0:
+            tangent_step(tangent, sc, fused, linear0, loads0, links, t_0, t1, r, r_hat, rd_hat, phase, tw, jw)
     return OK, n_steps, newton_total, eps_peak, evaluations, factorizations

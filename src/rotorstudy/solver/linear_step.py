@@ -1,5 +1,7 @@
 """The linear part of a generalized-alpha step: the step's operators, built once per speed,
-and the kernels that give ``q_lin = A^-1 rhs`` each step (:mod:`rotorstudy.solver.generalized_alpha`).
+the kernels that give ``q_lin = A^-1 rhs`` each step (:mod:`rotorstudy.solver.generalized_alpha`),
+and the step's linear phases around the link solve (:func:`link_predictors`,
+:func:`update_state`), which the exact tangent of a step (:mod:`.tangent`) runs too.
 
 Two forms give the same step. The sparse form: the history ``rhs`` by one pass over the common
 sparse pattern of ``M``, ``Ct`` and ``A`` (:func:`history_operator`), then ``A^-1 rhs`` by the
@@ -13,6 +15,7 @@ import numpy as np
 from numba import njit
 
 from ..engine.assembly import uncoupled_blocks
+from .link_solve import _affine_product, _gather
 
 def alpha_parameters(rho_inf):
     """``alpha_m, alpha_f, gamma, beta`` of the generalized-alpha method for ``rho_inf`` in [0, 1]."""
@@ -302,3 +305,35 @@ def linear_response_fused(linear, loads, af, inv1f, t_0, t1, q, uw_rows, g, g_sc
                            loads.exc_phase, linear.blk_start)
     for i in range(g.shape[0]):
         g_scaled[i] = af * inv1f * g[i]
+
+
+@njit(cache=True, _nrt=False)
+def link_predictors(links, fused, q_lin, q_hat, v_hat, g_scaled, r_lin, r_hat, rd_hat):
+    """``r_lin = B^T q_lin`` (fused: ``+ S alpha_f / (1 - alpha_f) g0``, as ``B^T P = S``) and the
+    link coordinates' Newmark predictors."""
+    _gather(q_lin, links.dof_a, links.dof_b, r_lin)
+    if fused:
+        _affine_product(r_lin, links.S, g_scaled, r_lin)
+    _gather(q_hat, links.dof_a, links.dof_b, r_hat)
+    _gather(v_hat, links.dof_a, links.dof_b, rd_hat)
+
+
+@njit(cache=True, _nrt=False)
+def update_state(q, v, a, sc, fused, links, g, g_scaled, q_lin, q_hat, v_hat, aq, rhs):
+    """``q1 = q_lin + P g1`` (fused: ``+ alpha_f / (1 - alpha_f) P g0``), the Newmark updates of
+    ``a`` and ``v``, and (sparse form) ``A q1 = rhs + B g1`` for the next step's history."""
+    if fused:
+        for i in range(g.shape[0]):
+            g_scaled[i] += g[i]
+        _add_columns(links.PT, links.p_ranges, g_scaled, q_lin)
+    else:
+        _add_columns(links.PT, links.p_ranges, g, q_lin)
+        for i in range(q.shape[0]):
+            aq[i] = rhs[i]
+        _add_link_loads(aq, 1.0, g, links.dof_a, links.dof_b)
+    cq, dt, gamma = sc.cq, sc.dt, sc.gamma
+    for i in range(q.shape[0]):
+        acc = q_lin[i]
+        q[i] = acc
+        a[i] = cq * (acc - q_hat[i])
+        v[i] = v_hat[i] + dt * gamma * a[i]

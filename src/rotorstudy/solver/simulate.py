@@ -45,6 +45,7 @@ import numpy as np
 from ..analysis.regimes import VERDICTS
 from .generalized_alpha import (BOUND_EXCEEDED, NEWTON_FAILED, NONFINITE, OK, SFD_CONTACT, LinearStructure, LinkTable,
                                 Loads, NewtonOptions, Recording, generalized_alpha_run)
+from .tangent import Tangent, no_tangent, zero_loads
 from .case import MAX_RECORD_REVOLUTIONS, CaseError
 from .system import SimulationError, System, static_equilibrium
 
@@ -154,12 +155,15 @@ class Advanced(NamedTuple):
 WORK_COUNTS = ("steps", "newton_updates", "link_evaluations", "factorizations")
 
 
-def advance(system: System, state: State, n_steps: int, rec_dofs=None, newton_tol: float | None = None) -> Advanced:
+def advance(system: System, state: State, n_steps: int, rec_dofs=None, newton_tol: float | None = None,
+            tangent=None) -> Advanced:
     """Integrate ``n_steps`` from ``state`` (in place), recording ``rec_dofs`` every step.
 
     ``newton_tol`` (m) tightens the link solve's tolerance below the case's for this call: for
     differences of nearby trajectories (shooting, Lyapunov exponents), which the solver's own
-    convergence error would otherwise swamp. Returns an :class:`Advanced`.
+    convergence error would otherwise swamp. ``tangent``: ``(dq, dv, da)``, arrays (k, n) of k
+    tangent vectors at ``state`` (assembly order), advanced in place by the exact tangent of
+    the steps (:mod:`.tangent`). Returns an :class:`Advanced`.
 
     The kernel runs in local time from 0 with the spools starting at
     ``state.angles``; the state's time and angles move on by ``n_steps dt``.
@@ -188,10 +192,20 @@ def advance(system: System, state: State, n_steps: int, rec_dofs=None, newton_to
                       angle0, L.dirs, L.bound)
     record = Recording(rec_idx, 1 if rec_dofs is not None else 0, rec_q, rec_v, rec_eps)
     tol = integ.newton_tol if newton_tol is None else min(integ.newton_tol, float(newton_tol))
+    m2 = sa["dof_a"].shape[0]
+    if tangent is None:
+        tan = no_tangent(q.shape[0], m2)
+    else:
+        dq, dv, da = (np.ascontiguousarray(np.atleast_2d(d)[:, perm]) for d in tangent)
+        tan = Tangent(dq, dv, da, np.zeros((dq.shape[0], m2)), np.zeros_like(dq))
+    linear0, loads0 = zero_loads(linear, loads)
     status, done, newton, eps_peak, evaluations, factorizations = generalized_alpha_run(
         q, v, a, 0.0, system.dt, int(n_steps), sa["rho_inf"], linear, loads, links, record,
-        NewtonOptions(float(tol), int(integ.newton_max)))
+        NewtonOptions(float(tol), int(integ.newton_max)), tan, linear0, loads0)
     state.q[perm], state.v[perm], state.a[perm] = q, v, a
+    if tangent is not None:
+        for mine, theirs in zip((tan.dq, tan.dv, tan.da), tangent):
+            np.atleast_2d(theirs)[:, perm] = mine
     work = dict(zip(WORK_COUNTS, (int(done), int(newton), int(evaluations), int(factorizations))))
     if status == OK and eps_peak >= float(integ.sfd_eps_limit):
         status = SFD_CONTACT

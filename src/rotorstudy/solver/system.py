@@ -102,6 +102,26 @@ class System:
         a = self.assembly
         return np.linalg.solve(a.M, self.external_force(angles) + self.B @ g - self.Ct @ v - a.K @ q)
 
+    def acceleration_tangent(self, q: np.ndarray, v: np.ndarray, angles: np.ndarray, dq, dv) -> np.ndarray:
+        """The derivative of :meth:`acceleration` along ``(dq, dv)`` (rows of tangent vectors, or
+        one): ``M^-1 (-K dq - Ct dv - B (K_l B^T dq + D_l B^T dv))`` with every link's complete
+        Jacobians at the state (:func:`~rotorstudy.forces.links.link_jacobians`)."""
+        from ..forces.links import link_jacobians, link_phases
+
+        L = self.links
+        nl = L.n
+        phase = np.zeros((nl, 2))
+        link_phases(0.0, L.kinds, L.params, self.omegas, np.asarray(angles, float), phase)
+        kmat, dmat = np.zeros((nl, 2, 2)), np.zeros((nl, 2, 2))
+        link_jacobians(self.B.T @ q, self.B.T @ v, phase, L.kinds, L.params, self.omegas, L.dirs, np.zeros(2 * nl),
+                       kmat, dmat)
+        dq, dv = np.atleast_2d(dq).T, np.atleast_2d(dv).T
+        dr, drd = self.B.T @ dq, self.B.T @ dv
+        dg = -(np.einsum("lij,ljk->lik", kmat, dr.reshape(nl, 2, -1))
+               + np.einsum("lij,ljk->lik", dmat, drd.reshape(nl, 2, -1))).reshape(2 * nl, -1)
+        a = self.assembly
+        return np.linalg.solve(a.M, self.B @ dg - self.Ct @ dv - a.K @ dq).T
+
     @property
     def reference_omega(self) -> float:
         """Speed of the reference spool, rad/s."""

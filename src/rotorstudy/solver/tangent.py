@@ -1,0 +1,219 @@
+"""The exact tangent of a generalized-alpha step: the derivative of the step map with respect to
+its starting state, carried along a run (:func:`~.generalized_alpha.generalized_alpha_run`).
+
+A step maps ``(q0, v0, a0, g0)`` to ``(q1, v1, a1, g1)`` (:mod:`.generalized_alpha`: ``g`` is the
+link forces, which the scheme carries). All of it is linear but the link equations
+``r1 = r_lin + S g(r1, rd1)``, ``rd1 = rd_hat + cv (r1 - r_hat)``. Their converged solution is a
+smooth function of the state wherever the forces are (implicit function theorem), with
+
+    (I + S (K1 + cv D1)) dr1 = dr_lin - S D1 (drd_hat - cv dr_hat),
+    dg1 = -K1 dr1 - D1 (drd_hat + cv (dr1 - dr_hat)),
+
+``K1 = -dg/dr`` and ``D1 = -dg/drd`` at the converged ``(r1, rd1)`` (every link's complete
+Jacobian, :func:`~rotorstudy.forces.links.link_jacobians`: the SFD films' position stiffness,
+which the Newton matrix omits, included). The linear rest of the step is the step itself
+without its loads: the tangent runs the same kernels (:mod:`.linear_step`, the predictors and
+the update of :mod:`.generalized_alpha`) on the tangent vectors with zero gravity, zero
+unbalance and zero link loads of their own. So the tangent is that of the exact solution of each
+step's equations, not of the Newton iterates, and needs no difference step: propagated over a
+forcing period it gives monodromy-matrix products to rounding (:mod:`.engine_orbits`).
+
+Its readable twin is :func:`step_tangent_reference` (dense NumPy, one step at a time).
+"""
+from __future__ import annotations
+
+from collections import namedtuple
+
+import numpy as np
+from numba import njit
+
+from ..forces.links import link_jacobians
+from .linear_step import _block_solve, _effective_product, link_predictors, linear_response_fused, linear_rhs, update_state
+from .link_solve import _gather, _lu_solve, _newton_matrix, newton_work
+
+#: the tangent vectors a run carries, one per row: displacement, velocity, acceleration (k, n),
+#: link forces (k, 2L) and, for the sparse form, ``A dq`` (k, n); ``k = 0``: none
+Tangent = namedtuple("Tangent", ["dq", "dv", "da", "dg", "aq"])
+
+#: the tangent phase's work arrays (one vector at a time)
+TangentWork = namedtuple("TangentWork", ["q_hat", "v_hat", "uw", "uw_rows", "rhs", "q_lin", "r_lin", "r_hat",
+                                         "rd_hat", "g_scaled", "dr", "drd", "jac"])
+
+
+def no_tangent(n: int, m2: int) -> Tangent:
+    """A :class:`Tangent` with no vectors (a run without tangent)."""
+    return Tangent(np.zeros((0, n)), np.zeros((0, n)), np.zeros((0, n)), np.zeros((0, m2)), np.zeros((0, n)))
+
+
+@njit(cache=True)
+def tangent_work(n, m2, nl):
+    """A :class:`TangentWork` and the :class:`~.link_solve.NewtonWork` of the tangent's link
+    Jacobians and matrix."""
+    tw = TangentWork(np.empty(n), np.empty(n), np.empty((n, 2)), np.empty((2, n)), np.empty(n), np.empty(n),
+                     np.empty(m2), np.empty(m2), np.empty(m2), np.empty(m2), np.empty(m2), np.empty(m2), np.empty(m2))
+    return tw, newton_work(m2, nl)
+
+
+@njit(cache=True, _nrt=False)
+def tangent_start(tangent, linear, links, fused, r, rd, phase, jw):
+    """The tangents of the run's first link forces ``g0 = g(r0, rd0, t0)`` (``phase`` at ``t0``)
+    and, for the sparse form, ``A dq0``."""
+    m2 = r.shape[0]
+    link_jacobians(r, rd, phase, links.kinds, links.params, links.omegas, links.dirs, jw.res, jw.kmat, jw.dmat)
+    for j in range(tangent.dq.shape[0]):
+        dg = tangent.dg[j]
+        _gather(tangent.dq[j], links.dof_a, links.dof_b, jw.delta)
+        _gather(tangent.dv[j], links.dof_a, links.dof_b, jw.r_try)
+        for l in range(m2 // 2):
+            k = jw.kmat[l]
+            d = jw.dmat[l]
+            for i in range(2):
+                dg[2 * l + i] = -(k[i, 0] * jw.delta[2 * l] + k[i, 1] * jw.delta[2 * l + 1]
+                                  + d[i, 0] * jw.r_try[2 * l] + d[i, 1] * jw.r_try[2 * l + 1])
+        if not fused:
+            _effective_product(linear.h_ptr, linear.h_idx, linear.a_val, tangent.dq[j], tangent.aq[j])
+
+
+@njit(cache=True, _nrt=False)
+def _predict(q, v, a, dt, am, af, gamma, beta, cq, cv, cm, fused, q_hat, v_hat, uw, uw_rows):
+    """The Newmark predictors and history weights of one state (the run's inline predictor,
+    which stays inline there for speed: :func:`~.generalized_alpha.generalized_alpha_run`)."""
+    for i in range(q.shape[0]):
+        qh = q[i] + dt * v[i] + dt * dt * (0.5 - beta) * a[i]
+        vh = v[i] + dt * (1.0 - gamma) * a[i]
+        q_hat[i] = qh
+        v_hat[i] = vh
+        u = (1.0 - am) * cq * qh - am * a[i] + af * cm * q[i]
+        w = (1.0 - af) * (cv * qh - vh) - af * v[i] + af * cv * q[i]
+        if fused:
+            uw_rows[0, i] = u
+            uw_rows[1, i] = w
+        else:
+            uw[i, 0] = u
+            uw[i, 1] = w
+
+
+@njit(cache=True, _nrt=False)
+def _link_tangent(links, cv, jw, tw, dg):
+    """``dr1`` and ``dg1`` of one vector (module docstring) from its ``dr_lin``, ``dr_hat``,
+    ``drd_hat`` (in ``tw``) with the factored matrix and the Jacobians in ``jw``."""
+    S = links.S
+    m2 = S.shape[0]
+    b = jw.res
+    for l in range(m2 // 2):  # D1 (drd_hat - cv dr_hat), per link
+        d = jw.dmat[l]
+        for i in range(2):
+            jw.delta[2 * l + i] = (d[i, 0] * (tw.rd_hat[2 * l] - cv * tw.r_hat[2 * l])
+                                   + d[i, 1] * (tw.rd_hat[2 * l + 1] - cv * tw.r_hat[2 * l + 1]))
+    for i in range(m2):
+        acc = tw.r_lin[i]
+        s_row = S[i]
+        for c in range(m2):
+            acc -= s_row[c] * jw.delta[c]
+        b[i] = acc
+    _lu_solve(jw.jac, jw.piv, b)
+    for i in range(m2):
+        tw.drd[i] = tw.rd_hat[i] + cv * (b[i] - tw.r_hat[i])
+    for l in range(m2 // 2):
+        k = jw.kmat[l]
+        d = jw.dmat[l]
+        for i in range(2):
+            dg[2 * l + i] = -(k[i, 0] * b[2 * l] + k[i, 1] * b[2 * l + 1] + d[i, 0] * tw.drd[2 * l]
+                              + d[i, 1] * tw.drd[2 * l + 1])
+
+
+@njit(cache=True, _nrt=False)
+def tangent_step(tangent, sc, fused, linear, loads0, links, t_0, t1, r, r_hat, rd_hat, phase, tw, jw):
+    """Advance every tangent vector by the step just taken, whose converged link coordinates are
+    ``r`` with predictors ``r_hat``, ``rd_hat`` and link phases ``phase`` at ``t1``. ``linear``
+    and ``loads0`` are the run's structure and loads with zero loads (:func:`zero_loads`)."""
+    m2 = r.shape[0]
+    cv = sc.cv
+    for i in range(m2):
+        tw.drd[i] = rd_hat[i] + cv * (r[i] - r_hat[i])  # rd1, for the Jacobians
+    link_jacobians(r, tw.drd, phase, links.kinds, links.params, links.omegas, links.dirs, jw.rd, jw.kmat, jw.dmat)
+    _newton_matrix(links.S, jw.kmat, jw.dmat, cv, jw.jac, jw.piv, jw.lu_work)
+    for j in range(tangent.dq.shape[0]):
+        dq, dv, da, dg, aq = tangent.dq[j], tangent.dv[j], tangent.da[j], tangent.dg[j], tangent.aq[j]
+        _predict(dq, dv, da, sc.dt, sc.am, sc.af, sc.gamma, sc.beta, sc.cq, cv, sc.cm, fused, tw.q_hat, tw.v_hat,
+                 tw.uw, tw.uw_rows)
+        if fused:
+            linear_response_fused(linear, loads0, sc.af, sc.inv1f, t_0, t1, dq, tw.uw_rows, dg, tw.g_scaled, tw.q_lin)
+        else:
+            linear_rhs(linear, loads0, links, sc.af, sc.inv1f, t_0, t1, tw.uw, aq, dg, tw.rhs)
+            _block_solve(linear.blk_start, linear.blk_inv, tw.rhs, tw.q_lin)
+        link_predictors(links, fused, tw.q_lin, tw.q_hat, tw.v_hat, tw.g_scaled, tw.r_lin, tw.r_hat, tw.rd_hat)
+        _link_tangent(links, cv, jw, tw, dg)
+        update_state(dq, dv, da, sc, fused, links, dg, tw.g_scaled, tw.q_lin, tw.q_hat, tw.v_hat, aq, tw.rhs)
+
+
+def zero_loads(linear, loads):
+    """The run's structure and loads without loads (no constant force, no unbalance): what the
+    tangent vectors see."""
+    return (linear._replace(q_force=np.zeros_like(linear.q_force)),
+            loads._replace(f_const=np.zeros_like(loads.f_const), exc_amp=np.zeros_like(loads.exc_amp)))
+
+
+def step_tangent_reference(system, state, dx, steps: int = 1, newton_tol: float = 1e-13):
+    """The readable twin: the tangent ``(dq, dv, da, dg)`` of ``steps`` steps from ``state`` of
+    the rows of ``dx = (dq, dv, da)`` (k, 3n; assembly order), by dense NumPy algebra from the
+    scheme's equations, one step at a time (each primal step by :func:`~.simulate.advance` with
+    the link solve's tolerance ``newton_tol``). ``dg0`` follows from ``(dq, dv)`` at the state.
+    Returns the rows ``(dq, dv, da)`` after the steps (k, 3n). For tests: slow."""
+    from ..forces.links import link_phases
+    from .linear_step import alpha_parameters
+    from .simulate import advance
+
+    n = system.n
+    asm = system.assembly
+    M, K, Ct, B = asm.M, asm.K, system.Ct, system.B
+    dt = system.dt
+    am, af, gamma, beta = alpha_parameters(float(system.case.integration.rho_inf))
+    cq = 1.0 / (beta * dt * dt)
+    cv = gamma / (beta * dt)
+    cm = (1.0 - am) * cq / (1.0 - af)
+    A = K + cv * Ct + cm * M
+    Ainv_B = np.linalg.solve(A, B)
+    S = B.T @ Ainv_B
+    L = system.links
+    nl = L.n
+
+    def jacobians(q, v, t, angles0):
+        r, rd = B.T @ q, B.T @ v
+        g, km, dm = np.zeros(2 * nl), np.zeros((nl, 2, 2)), np.zeros((nl, 2, 2))
+        phase = np.zeros((nl, 2))
+        link_phases(t, L.kinds, L.params, system.omegas, angles0, phase)
+        link_jacobians(r, rd, phase, L.kinds, L.params, system.omegas, L.dirs, g, km, dm)
+        blk = np.zeros((2 * nl, 2 * nl))
+        dblk = np.zeros((2 * nl, 2 * nl))
+        for l in range(nl):
+            blk[2 * l:2 * l + 2, 2 * l:2 * l + 2] = km[l]
+            dblk[2 * l:2 * l + 2, 2 * l:2 * l + 2] = dm[l]
+        return blk, dblk
+
+    dx = np.atleast_2d(np.asarray(dx, float))
+    dq, dv, da = dx[:, :n].T.copy(), dx[:, n:2 * n].T.copy(), dx[:, 2 * n:].T.copy()
+    st = state.copy()
+    angles0 = np.asarray(st.angles, float).copy()
+    t_local = 0.0
+    K0, D0 = jacobians(st.q, st.v, t_local, angles0)
+    dg = -K0 @ (B.T @ dq) - D0 @ (B.T @ dv)
+    for _ in range(steps):
+        advance(system, st, 1, newton_tol=newton_tol)
+        t_local += dt
+        K1, D1 = jacobians(st.q, st.v, t_local, angles0)
+        dq_hat = dq + dt * dv + dt * dt * (0.5 - beta) * da
+        dv_hat = dv + dt * (1.0 - gamma) * da
+        du = (1.0 - am) * cq * dq_hat - am * da + af * cm * dq
+        dw = (1.0 - af) * (cv * dq_hat - dv_hat) - af * dv + af * cv * dq
+        drhs = (M @ du + Ct @ dw - af * (A @ dq) + af * (B @ dg)) / (1.0 - af)
+        dq_lin = np.linalg.solve(A, drhs)
+        dr_lin, dr_hat, drd_hat = B.T @ dq_lin, B.T @ dq_hat, B.T @ dv_hat
+        J = np.eye(2 * nl) + S @ (K1 + cv * D1)
+        dr1 = np.linalg.solve(J, dr_lin - S @ D1 @ (drd_hat - cv * dr_hat))
+        dg = -K1 @ dr1 - D1 @ (drd_hat + cv * (dr1 - dr_hat))
+        dq1 = dq_lin + Ainv_B @ dg
+        da = cq * (dq1 - dq_hat)
+        dv = dv_hat + cv * (dq1 - dq_hat)
+        dq = dq1
+    return np.hstack([dq.T, dv.T, da.T])

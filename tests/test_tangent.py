@@ -1,0 +1,142 @@
+"""The exact tangent of a generalized-alpha step (solver/tangent.py): against its dense NumPy
+twin, against finite differences of the flow map on a smooth case, and on a linear engine
+against the discrete map's own power and the continuous eigenvalues."""
+import numpy as np
+import pytest
+
+from rotorstudy.solver import build_system, case_from_dict
+from rotorstudy.solver.engine_orbits import engine_flow, engine_flow_jvp, forcing_period_steps
+from rotorstudy.solver.simulate import advance, start_state
+from rotorstudy.solver.tangent import step_tangent_reference
+
+from test_steady_state import ENGINE
+
+SFDS = ["sfd2", "sfd3", "sfd4", "sfd6"]
+
+
+def _system(supports, rub, rpm, reduced=False, steps=256):
+    doc = dict(engine=str(ENGINE), speed_ratio=1.5, bearing_clearance=1e-6,
+               supports=dict(variant=supports, sfds=[] if supports == "linear" else SFDS),
+               unbalance=[dict(node=5, value=1e-5), dict(node=14, value=2e-5)], record_nodes=[5],
+               rub=dict(enabled=rub, k_c=1e9), integration=dict(steps_per_revolution=steps))
+    if reduced:
+        doc["reduction"] = {"max_frequency": 10000.0}
+    return build_system(case_from_dict(doc), rpm)
+
+
+def _vectors(n, k=2, seed=0):
+    rng = np.random.default_rng(seed)
+    return rng.standard_normal((k, 3 * n)) * np.concatenate([np.full(n, 1e-6), np.full(n, 1e-3), np.full(n, 1.0)])
+
+
+def _compiled(system, state, dx, steps, one_by_one=False, newton_tol=1e-13):
+    n = system.n
+    st = state.copy()
+    dq, dv, da = dx[:, :n].copy(), dx[:, n:2 * n].copy(), dx[:, 2 * n:].copy()
+    for _ in range(steps if one_by_one else 1):
+        advance(system, st, 1 if one_by_one else steps, newton_tol=newton_tol, tangent=(dq, dv, da))
+    return np.hstack([dq, dv, da])
+
+
+@pytest.mark.parametrize("reduced", [False, True], ids=["full", "reduced"])
+def test_the_compiled_tangent_is_its_reference_twin(reduced):
+    """Linear supports + rub (sparse form on the full model, fused on the reduced one): 20 steps
+    of the compiled tangent equal the dense twin's to 1e-9."""
+    system = _system("linear", True, 21000.0, reduced)
+    state = start_state(system)
+    advance(system, state, 1500)
+    dx = _vectors(system.n)
+    ref = step_tangent_reference(system, state, dx, steps=20)
+    got = _compiled(system, state, dx, 20)
+    assert np.abs(got - ref).max() <= 1e-9 * np.abs(ref).max()
+
+
+def test_the_tangent_on_the_nonlinear_supports_is_its_twin():
+    """Bearings, SFDs (with their films' position stiffness) and the rub: one and five steps of
+    the compiled tangent equal the dense twin to 1e-8, the primal steps taken alike (one at a
+    time) and converged to 1e-16 m. Converged to 1e-13 m they differ by 2e-8 and 2e-6: the two
+    evaluate the Jacobians at the converged point as each computes it (the link solve's ``r``, the
+    twin's ``B^T q1``), and a rolling element near its contact onset, whose Hertz stiffness goes
+    as the square root of its tiny deflection, turns that 1e-13 m into a percent of its stiffness."""
+    system = _system("nonlinear", True, 21000.0)
+    state = start_state(system)
+    advance(system, state, 1500)
+    dx = _vectors(system.n)
+    for steps in (1, 5):
+        ref = step_tangent_reference(system, state, dx, steps=steps, newton_tol=1e-16)
+        got = _compiled(system, state, dx, steps, one_by_one=True, newton_tol=1e-16)
+        assert np.abs(got - ref).max() <= 1e-8 * np.abs(ref).max(), steps
+
+
+def test_the_tangent_is_the_derivative_of_the_flow_map():
+    """On a smooth case (linear supports + rub) the tangent of the flow map over a forcing
+    period (consistent accelerations at the section) equals central differences to 1e-6,
+    without a difference step of its own; the tangent of the consistent acceleration equals its
+    differences to 1e-9."""
+    system = _system("linear", True, 21000.0, reduced=True)
+    state = start_state(system)
+    advance(system, state, 3000)
+    x = np.concatenate([state.q, state.v])
+    angles = np.asarray(state.angles, float)
+    flow, _ = engine_flow(system, angles)
+    jvp = engine_flow_jvp(system, angles)
+    rng = np.random.default_rng(3)
+    n = system.n
+    for _ in range(2):
+        d = rng.standard_normal(2 * n) * np.concatenate([np.full(n, 1e-6), np.full(n, 1e-6 * system.reference_omega)])
+        _, jd = jvp(x, d[None, :])
+        # differences of 1e-10 and 1e-11 m: at 1e-9 m some blade's contact already begins or
+        # ends within the period (the differences then miss the tangent by 0.3 %)
+        errors = []
+        for h in (1e-4, 1e-5):
+            fd = (flow(x + h * d) - flow(x - h * d)) / (2 * h)
+            errors.append(np.abs(jd[0] - fd).max() / np.abs(fd).max())
+        assert min(errors) <= 1e-6, errors
+        da = system.acceleration_tangent(state.q, state.v, angles, d[:n], d[n:])[0]
+        h = 1e-4
+        fd_a = (system.acceleration(state.q + h * d[:n], state.v + h * d[n:], angles)
+                - system.acceleration(state.q - h * d[:n], state.v - h * d[n:], angles)) / (2 * h)
+        assert np.abs(da - fd_a).max() <= 1e-9 * np.abs(fd_a).max()
+
+
+def _amplification_matrix(system):
+    """The generalized-alpha step of a linear engine (no links) as the 3n x 3n map of
+    ``(q, v, a)``, from the scheme's equations (Chung and Hulbert 1993) by dense algebra."""
+    from rotorstudy.solver.linear_step import alpha_parameters
+
+    M, K, Ct = system.assembly.M, system.assembly.K, system.Ct
+    n, dt = system.n, system.dt
+    am, af, gamma, beta = alpha_parameters(float(system.case.integration.rho_inf))
+    I, Z = np.eye(n), np.zeros((n, n))
+    # unknowns (q1, v1, a1): the balance at the intermediate instants and the Newmark relations
+    lhs = np.block([[(1 - af) * K, (1 - af) * Ct, (1 - am) * M],
+                    [I, Z, -beta * dt * dt * I],
+                    [Z, I, -gamma * dt * I]])
+    rhs = np.block([[-af * K, -af * Ct, -am * M],
+                    [I, dt * I, (0.5 - beta) * dt * dt * I],
+                    [Z, I, (1 - gamma) * dt * I]])
+    return np.linalg.solve(lhs, rhs)
+
+
+def test_on_a_linear_engine_the_monodromy_is_the_discrete_map_and_tends_to_exp_lambda_t():
+    """Linear supports, no rub (no links): the tangent over a forcing period is the scheme's
+    amplification matrix to that power to 1e-8; its least-damped multipliers approach
+    exp(lambda T) of the continuous eigenvalues as the step shrinks (second order: the error
+    at 512 steps per revolution is under a third of that at 256)."""
+    from rotorstudy.solver.linearised import linearised_links, state_matrix
+
+    errors = []
+    for steps in (256, 512):
+        system = _system("linear", False, 12000.0, reduced=True, steps=steps)
+        n, N = system.n, forcing_period_steps(system)
+        eye = np.eye(3 * n)
+        mono = _compiled(system, start_state(system), eye, N).T  # column j: the image of e_j
+        G = np.linalg.matrix_power(_amplification_matrix(system), N)
+        assert np.abs(mono - G).max() <= 1e-8 * np.abs(G).max()
+        lam = np.linalg.eigvals(state_matrix(system, linearised_links(system)))
+        T = N * system.dt
+        slow = lam[np.argsort(-lam.real)][:6]  # the least damped
+        mu = np.linalg.eigvals(mono)
+        errors.append(max(np.min(np.abs(mu - np.exp(l * T))) / abs(np.exp(l * T)) for l in slow))
+    assert errors[1] < errors[0] / 3, errors
+    assert errors[1] < 1e-2, errors
