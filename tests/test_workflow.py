@@ -58,6 +58,27 @@ def test_a_merged_config_writes_apart_from_the_papers_results(tmp_path):
     assert "results/tables/steady_states.csv" in plain
 
 
+def test_jobs_that_lead_the_most_expected_work_start_first(tmp_path):
+    """Snakemake priorities from the expected job seconds (workflow/expected_seconds.csv): a
+    chained chunk leads its own work and that of the chunks after it; a job the table does not
+    list is expected to take a default per speed."""
+    proj = _project_copy(tmp_path / "project")
+    (proj / "workflow" / "expected_seconds.csv").write_text(
+        "# a test table\njob,seconds\nsweep_chunk/norub/up_chunk0,100\nsweep_chunk/norub/up_chunk1,50\n"
+        "sweep_chunk/rub/up_chunk0,10\nsweep_chunk/rub/up_chunk1,400\n")
+    proc = smk("-n", "--configfile", str(TINY), "--directory", str(tmp_path / "w"), snakefile=proj / "Snakefile")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    prio, job = {}, None
+    for line in (proc.stdout + proc.stderr).splitlines():
+        if line.strip().startswith("wildcards:"):
+            job = line.split(":", 1)[1].strip()
+        elif line.strip().startswith("priority:"):
+            prio[job] = int(line.split(":")[1])
+    assert prio["study=norub, branch=up, chunk=0"] == 150 and prio["study=norub, branch=up, chunk=1"] == 50
+    assert prio["study=rub, branch=up, chunk=0"] == 410  # it unlocks the longest chunk
+    assert prio["study=linrub, branch=up, chunk=1"] == 2  # unlisted: one speed at the default
+
+
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory):
     """The tiny study run inside a project copy (``<copy>/run``), so that it can be moved whole;

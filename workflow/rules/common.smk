@@ -89,6 +89,43 @@ def previous_chunk(study, branch, chunk):
     return [f"{RES}/sweeps/{study}/{branch}_chunk{chunk - 1}.nc"]
 
 
+# Scheduling on few cores: of the jobs ready to run, those that lead the most expected work start
+# first (Snakemake priority), so that the last long chain of chunks does not start late and run on
+# one core while the other idles. The expected seconds per job come from the benchmark files of a
+# finished study (workflow/expected_seconds.csv, written by benchmarks/expected_work.py); a job it
+# does not list is expected to take DEFAULT_SECONDS_PER_SPEED per speed (or per case).
+DEFAULT_SECONDS_PER_SPEED = 2.0
+
+
+def _expected_seconds_table(path):
+    import csv
+
+    if not path.exists():
+        return {}
+    with open(path, newline="") as f:
+        return {row["job"]: float(row["seconds"]) for row in csv.DictReader(line for line in f if not line.startswith("#"))}
+
+
+EXPECTED_SECONDS = _expected_seconds_table(ROOT / "workflow" / "expected_seconds.csv")
+
+
+def expected_seconds(job, units=1):
+    """The expected seconds of ``job`` (its benchmark path under benchmarks/snakemake, without
+    .tsv), or ``units`` x DEFAULT_SECONDS_PER_SPEED if the table does not list it."""
+    return EXPECTED_SECONDS.get(job, units * DEFAULT_SECONDS_PER_SPEED)
+
+
+def chunk_priority(wc):
+    """A sweep chunk's priority: its expected seconds and those of the chunks that wait for it
+    (the later chunks of its direction, when chunks are chained)."""
+    chunk = int(wc.chunk)
+    ids = chunk_ids(config, wc.study)
+    chained = sweep_settings(config, wc.study).get("chunk_start", "chained") == "chained"
+    rest = [c for c in ids if c >= chunk] if chained else [chunk]
+    return int(round(sum(expected_seconds(f"sweep_chunk/{wc.study}/{wc.branch}_chunk{c}",
+                                          len(chunk_speeds(config, wc.branch, c, wc.study))) for c in rest)))
+
+
 def sfd_variant_names():
     return ["none" if step == "none" else f"{step}{i}" for step, i, _, _ in sfd_variants(config)]
 

@@ -3,6 +3,19 @@
 SFD_SPEEDS = ["resonance", "paper"]
 
 
+def _sfd_cases_seconds(target, speed):
+    return expected_seconds(f"sfd_cases/{target}/{speed}", len(sfd_variant_names()))
+
+
+def sfd_cases_priority(wc):
+    return int(round(_sfd_cases_seconds(wc.target, wc.speed)))
+
+
+def sfd_resonance_priority(wc):
+    """Its run-up and the SFD cases that wait for the speed it finds."""
+    return int(round(expected_seconds(f"sfd_resonance/{wc.target}", 20) + _sfd_cases_seconds(wc.target, "resonance")))
+
+
 rule sfd_resonance:
     input:
         engine=ENGINE,
@@ -11,6 +24,7 @@ rule sfd_resonance:
         f"{RES}/sfd/{{target}}/resonance.nc",
     wildcard_constraints:
         target="|".join(config["sfd"]["targets"]),
+    priority: sfd_resonance_priority
     params:
         case=lambda wc: sfd_case_dict(config, HERE, "none"),
         spec=lambda wc: config["sfd"]["targets"][wc.target],
@@ -34,6 +48,7 @@ rule sfd_cases:
     wildcard_constraints:
         target="|".join(config["sfd"]["targets"]),
         speed="|".join(SFD_SPEEDS),
+    priority: sfd_cases_priority
     params:
         cases={v: sfd_case_dict(config, HERE, v) for v in sfd_variant_names()},
         target=lambda wc: config["sfd"]["targets"][wc.target],

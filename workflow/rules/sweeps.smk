@@ -15,6 +15,7 @@ rule sweep_chunk:
         rpms=lambda wc: [float(r) for r in chunk_speeds(config, wc.branch, int(wc.chunk), wc.study)],
         first_max_transient=lambda wc: sweep_settings(config, wc.study)["first_max_transient_revolutions"],
         classification=lambda wc: sweep_settings(config, wc.study).get("classification", {}),
+    priority: chunk_priority  # the chains with the most work left first (common.smk)
     resources:
         # measured: about 0.5 s per speed on one core; ask for 12 s per speed, at least 10 min
         runtime=lambda wc: max(10, int(np.ceil(0.2 * len(chunk_speeds(config, wc.branch, int(wc.chunk), wc.study))))),

@@ -5,6 +5,7 @@ rule vc_run:
         code=code("vc_run"),
     output:
         f"{RES}/vc/vc.nc",
+    priority: int(round(expected_seconds("vc_run", 10)))
     params:
         case=lambda wc: case_dict(config, config["vc"], HERE),
         rpm=config["vc"]["rpm"],
