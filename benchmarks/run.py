@@ -122,39 +122,50 @@ def chunk_cost(repeat=3, reduction=None):
 def shooting_cost(rpm=20100.0, repeat=3):
     """One periodic orbit by shooting and its six largest Floquet multipliers, on the engine with
     linear supports and the rub (Fig 14a's case), from the settled state of a time integration:
-    median wall times and the integrations over one forcing period (flow evaluations) each takes."""
+    median wall times and the integrations over one forcing period (flow evaluations, an exact
+    tangent's products included) each takes, with the monodromy products by directional
+    differences and by the exact tangent of the step, side by side."""
     from rotorstudy.solver import run_operating_point
     from rotorstudy.orbits import ShootingOptions, floquet_multipliers, periodic_orbit
-    from rotorstudy.solver.engine_orbits import engine_flow, engine_scale
+    from rotorstudy.solver.engine_orbits import engine_flow, engine_flow_jvp, engine_scale
 
     case = case_from_dict(dict(BASE, supports=dict(variant="linear", springs=GROUP2),
                                rub=dict(enabled=True, k_c=1e9)))
     s = build_system(case, rpm)
     _, state = run_operating_point(s)
     flow, steps = engine_flow(s, state.angles)
+    tangent = engine_flow_jvp(s, state.angles)
     x0 = np.concatenate([state.q, state.v])
     scale = engine_scale(s, x0)
-    out = {}
+    res = dict(rpm=rpm, state_size=2 * s.n, steps_per_flow=steps)
+    for how in ("differences", "tangent"):
+        opts = ShootingOptions(tol=1e-8, multipliers=6, monodromy=how)
+        out = {}
 
-    def solve():
-        out["orbit"] = periodic_orbit(flow, x0, scale, ShootingOptions(tol=1e-8))
+        def solve():
+            out["orbit"] = periodic_orbit(flow, x0, scale, opts, tangent)
 
-    def multipliers():
-        out["mu"] = floquet_multipliers(flow, out["orbit"].x, scale, ShootingOptions(multipliers=6))
+        def multipliers():
+            out["mu"] = floquet_multipliers(flow, out["orbit"].x, scale, opts, tangent)
 
-    t_orbit, _ = median_time(solve, repeat)
-    calls = {"n": 0}
+        t_orbit, _ = median_time(solve, repeat)
+        t_mu, _ = median_time(multipliers, repeat)
+        calls = {"n": 0}
 
-    def counted(x):
-        calls["n"] += 1
-        return flow(x)
+        def counted(x):
+            calls["n"] += 1
+            return flow(x)
 
-    t_mu, _ = median_time(multipliers, repeat)
-    floquet_multipliers(counted, out["orbit"].x, scale, ShootingOptions(multipliers=6))
-    return dict(rpm=rpm, state_size=2 * s.n, steps_per_flow=steps, orbit_wall_s=t_orbit,
-                orbit_flow_evaluations=out["orbit"].flow_evaluations, orbit_newton=out["orbit"].newton_iterations,
-                multipliers_wall_s=t_mu, multipliers_flow_evaluations=calls["n"],
-                largest_multiplier=float(np.abs(out["mu"][0])))
+        def counted_tangent(x, V):
+            calls["n"] += 1
+            return tangent(x, V)
+
+        floquet_multipliers(counted, out["orbit"].x, scale, opts, counted_tangent)
+        res[how] = dict(orbit_wall_s=t_orbit, orbit_flow_evaluations=out["orbit"].flow_evaluations,
+                        orbit_newton=out["orbit"].newton_iterations, orbit_residual=out["orbit"].residual,
+                        multipliers_wall_s=t_mu, multipliers_flow_evaluations=calls["n"],
+                        largest_multiplier=float(np.abs(out["mu"][0])))
+    return res
 
 
 def solve_ivp_baseline(rpm=10800.0, revolutions=2.0, settle_revolutions=40, samples_per_revolution=64):
@@ -339,10 +350,13 @@ def main():
     print(f"{'s per sweep chunk, reduced model':<44} {wall_r:>14.2f}")
     print(f"{'  the same per step (set-up, analysis incl.)':<44} {1e6 * wall_r / steps_r:>14.2f}")
     sh = res["shooting"]
-    print(f"{'shooting: one periodic orbit (s), flows':<44} {sh['orbit_wall_s']:>14.3f} {sh['orbit_flow_evaluations']:>8d}"
-          f"   ({sh['state_size']} states, {sh['steps_per_flow']} steps per flow, linear supports + rub)")
-    print(f"{'shooting: six Floquet multipliers (s), flows':<44} {sh['multipliers_wall_s']:>14.3f} "
-          f"{sh['multipliers_flow_evaluations']:>8d}")
+    for how in ("differences", "tangent"):
+        h = sh[how]
+        print(f"{'shooting by ' + how + ': orbit (s), flows':<44} {h['orbit_wall_s']:>14.3f} "
+              f"{h['orbit_flow_evaluations']:>8d}   ({sh['state_size']} states, {sh['steps_per_flow']} steps per flow, "
+              "linear supports + rub)")
+        print(f"{'  six Floquet multipliers (s), flows':<44} {h['multipliers_wall_s']:>14.3f} "
+              f"{h['multipliers_flow_evaluations']:>8d}   (|mu|max {h['largest_multiplier']:.6f})")
     b = res["solve_ivp_baseline"]
     print(f"{'solve_ivp RK45 wall (s), 2 revs at 10800':<44} {b['rk45_wall_s']:>14.3f}")
     print(f"{'Radau reference wall (s), same window':<44} {b['reference_wall_s']:>14.3f}")

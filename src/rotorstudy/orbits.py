@@ -33,6 +33,9 @@ def _positive(owner, name, value, integer=False):
         raise ValueError(f"{owner}.{name}: {value!r}; allowed: a number > 0")
 
 
+MONODROMY_PRODUCTS = ("tangent", "differences")
+
+
 @dataclass(frozen=True)
 class ShootingOptions:
     """How an orbit is shot and its multipliers computed (checked once, here).
@@ -51,6 +54,10 @@ class ShootingOptions:
         Floquet multipliers computed (of largest modulus).
     eig_tol : float
         ARPACK's tolerance on them.
+    monodromy : str
+        How the products with the monodromy matrix are taken: ``tangent`` (the problem's exact
+        tangent of the flow, where it has one; differences where not) or ``differences``
+        (directional differences of step ``fd_step`` always).
     """
 
     tol: float = 1e-8
@@ -60,8 +67,11 @@ class ShootingOptions:
     max_krylov: int = 80
     multipliers: int = 6
     eig_tol: float = 1e-6
+    monodromy: str = "tangent"
 
     def __post_init__(self):
+        if self.monodromy not in MONODROMY_PRODUCTS:
+            raise ValueError(f"ShootingOptions.monodromy: {self.monodromy!r}; allowed: {', '.join(MONODROMY_PRODUCTS)}")
         for name in ("tol", "fd_step", "gmres_rtol", "eig_tol"):
             _positive("ShootingOptions", name, getattr(self, name))
         for name in ("max_newton", "max_krylov", "multipliers"):
@@ -115,15 +125,21 @@ class OrbitProblem:
 
     ``flow_at(x, p)``: the state one period after ``x`` at parameter ``p``; ``scale_at(x, p)``:
     typical magnitudes of the state's components near ``x`` (the residuals and steps are
-    measured in these units).
+    measured in these units); ``tangent_at(x, V, p)``, if the flow has an exact derivative:
+    ``(Phi(x), V dPhi/dx^T)`` for the rows of ``V``.
     """
 
     flow_at: Callable
     scale_at: Callable
+    tangent_at: Callable | None = None
 
     def flow(self, p: float):
         """The flow map at parameter ``p``."""
         return lambda x: self.flow_at(x, p)
+
+    def tangent(self, p: float):
+        """The flow's exact tangent at parameter ``p`` (``(x, V) -> (Phi(x), V dPhi/dx^T)``), or None."""
+        return None if self.tangent_at is None else (lambda x, V: self.tangent_at(x, V, p))
 
 
 @dataclass
@@ -144,28 +160,39 @@ class PeriodicOrbit:
 
 
 class _Counted:
-    """A flow map in scaled coordinates ``z = x / scale`` that counts its evaluations."""
+    """A flow map in scaled coordinates ``z = x / scale`` that counts its evaluations (an
+    exact tangent's products included), with its tangent if it has one."""
 
-    def __init__(self, flow, scale):
+    def __init__(self, flow, scale, tangent=None):
         self.flow = flow
         self.scale = np.asarray(scale, float)
+        self.tangent = tangent
         self.calls = 0
 
     def __call__(self, z):
         self.calls += 1
         return self.flow(z * self.scale) / self.scale
 
+    def jvp(self, z, v):
+        """``dPhi/dz v`` by the exact tangent."""
+        self.calls += 1
+        return self.tangent(z * self.scale, (v * self.scale)[None, :])[1][0] / self.scale
+
 
 def _monodromy_operator(phi, z, phi_z, fd_step):
-    """``v -> dPhi/dz v`` by a one-sided difference of step ``fd_step`` (scaled units) along ``v``
-    (the monodromy matrix for a flow map; any map ``phi`` of ``z`` with ``phi_z = phi(z)``)."""
+    """``v -> dPhi/dz v``: by ``phi``'s exact tangent if it has one, else by a one-sided
+    difference of step ``fd_step`` (scaled units) along ``v`` (the monodromy matrix for a flow
+    map; any map ``phi`` of ``z`` with ``phi_z = phi(z)``)."""
     n_out, n_in = len(phi_z), len(z)
+    exact = getattr(phi, "tangent", None) is not None
 
     def matvec(v):
         v = np.asarray(v, float).ravel()
         nv = np.linalg.norm(v)
         if nv == 0.0:
             return np.zeros(n_out)
+        if exact:
+            return phi.jvp(z, v)
         e = fd_step / nv
         return (phi(z + e * v) - phi_z) / e
 
@@ -198,7 +225,7 @@ def newton_update(phi, z, phi_z, fd_step, gmres_rtol, max_krylov):
     return dz, info
 
 
-def periodic_orbit(flow, x0, scale, options: ShootingOptions = ShootingOptions()) -> PeriodicOrbit:
+def periodic_orbit(flow, x0, scale, options: ShootingOptions = ShootingOptions(), tangent=None) -> PeriodicOrbit:
     """Solve ``flow(x) = x`` from ``x0`` by Newton-GMRES (see the module docstring).
 
     Parameters
@@ -213,6 +240,9 @@ def periodic_orbit(flow, x0, scale, options: ShootingOptions = ShootingOptions()
     options : ShootingOptions
         Converged when ``max |Phi_T(x) - x| / scale <= options.tol``; the Newton updates, the
         directional differences and the linear solves as it says.
+    tangent : callable, optional
+        The flow's exact tangent, ``(x, V) -> (Phi(x), V dPhi/dx^T)``: the products with the
+        monodromy matrix then need no difference step (with ``options.monodromy`` tangent).
 
     Returns
     -------
@@ -220,7 +250,7 @@ def periodic_orbit(flow, x0, scale, options: ShootingOptions = ShootingOptions()
         With the number of Newton updates and of flow evaluations. Each update is
         damped (halved, up to 6 times) until the residual falls.
     """
-    phi = _Counted(flow, scale)
+    phi = _Counted(flow, scale, tangent if options.monodromy == "tangent" else None)
 
     def evaluate(zz):
         phi_zz = phi(zz)
@@ -239,12 +269,13 @@ def periodic_orbit(flow, x0, scale, options: ShootingOptions = ShootingOptions()
                          flow_evaluations=phi.calls, history=history)
 
 
-def floquet_multipliers(flow, x, scale, options: ShootingOptions = ShootingOptions()) -> np.ndarray:
+def floquet_multipliers(flow, x, scale, options: ShootingOptions = ShootingOptions(), tangent=None) -> np.ndarray:
     """The ``options.multipliers`` Floquet multipliers of largest modulus of the periodic orbit
     through ``x`` (eigenvalues of the monodromy matrix, matrix-free ARPACK to
-    ``options.eig_tol``), largest modulus first."""
+    ``options.eig_tol``; its products by ``tangent`` as :func:`periodic_orbit` says), largest
+    modulus first."""
     k = options.multipliers
-    phi = _Counted(flow, scale)
+    phi = _Counted(flow, scale, tangent if options.monodromy == "tangent" else None)
     z = np.asarray(x, float) / phi.scale
     M = _monodromy_operator(phi, z, phi(z), options.fd_step)
     n = len(z)
@@ -276,11 +307,11 @@ def bifurcation_type(multipliers) -> str:
 def shoot(problem: OrbitProblem, p: float, guess, options: ShootingOptions = ShootingOptions()):
     """The orbit of ``problem`` at ``p`` from ``guess`` and its multipliers (NaN where shooting
     failed): ``(PeriodicOrbit, multipliers)``."""
-    flow = problem.flow(float(p))
+    flow, tangent = problem.flow(float(p)), problem.tangent(float(p))
     scale = problem.scale_at(np.asarray(guess, float), float(p))
-    orbit = periodic_orbit(flow, guess, scale, options)
+    orbit = periodic_orbit(flow, guess, scale, options, tangent)
     if orbit.converged:
-        return orbit, floquet_multipliers(flow, orbit.x, scale, options)
+        return orbit, floquet_multipliers(flow, orbit.x, scale, options, tangent)
     return orbit, np.full(options.multipliers, np.nan + 0j)
 
 

@@ -81,9 +81,9 @@ def engine_scale(system, x) -> np.ndarray:
 
 def engine_problem(case, angles, engine=None, newton_tol: float = FLOW_NEWTON_TOL, keep: int = 8) -> OrbitProblem:
     """The periodic orbits of ``case`` along the reference speed (rpm) through the section where
-    the spools are at ``angles``: an :class:`~rotorstudy.orbits.OrbitProblem` whose flow and
-    scale build the system at each speed met (sharing the speed-independent parts; the last
-    ``keep`` are kept)."""
+    the spools are at ``angles``: an :class:`~rotorstudy.orbits.OrbitProblem` whose flow, its
+    exact tangent (:func:`engine_flow_jvp`) and scale build the system at each speed met
+    (sharing the speed-independent parts; the last ``keep`` are kept)."""
     cache: dict = {}
 
     def system_at(rpm):
@@ -93,11 +93,12 @@ def engine_problem(case, angles, engine=None, newton_tol: float = FLOW_NEWTON_TO
             system = build_system(case, key, engine=engine, like=like)
             if len(cache) >= keep:
                 cache.pop(next(iter(cache)))
-            cache[key] = (system, engine_flow(system, angles, newton_tol)[0])
+            cache[key] = (system, engine_flow(system, angles, newton_tol)[0], engine_flow_jvp(system, angles, newton_tol))
         return cache[key]
 
     return OrbitProblem(flow_at=lambda x, rpm: system_at(rpm)[1](x),
-                        scale_at=lambda x, rpm: engine_scale(system_at(rpm)[0], x))
+                        scale_at=lambda x, rpm: engine_scale(system_at(rpm)[0], x),
+                        tangent_at=lambda x, V, rpm: system_at(rpm)[2](x, V))
 
 
 def orbit_record(system, angles, x, dofs, velocities: bool = False):
