@@ -191,3 +191,43 @@ def test_a_rotor_floating_in_its_clearance_settles_on_its_orbit():
     assert np.isinf(ds["decay_time"].values[0])
     assert ds["settled"].values[0] == 1 and ds["transient_revolutions"].values[0] < 1000
     assert REGIMES[int(ds["regime_code"].values[0, 0])] == "period-1"
+
+
+def _study_case(study, **integration):
+    from rotorstudy.study.config import all_studies, case_dict
+    from rotorstudy.yamlio import load_yaml
+
+    root = Path(__file__).resolve().parents[1]
+    cfg = load_yaml((root / "config" / "config.yaml").read_bytes())
+    doc = case_dict(cfg, all_studies(cfg)[study], root)
+    doc.setdefault("integration", {}).update(integration)
+    return case_from_dict(doc, study)
+
+
+@pytest.mark.parametrize("rpm", [7800.0, 12750.0, 15450.0])
+def test_a_speed_ended_early_as_irregular_is_irregular_at_the_cap(rpm):
+    """The 10 um clearance study (norub_g1_c10um, Fig 10c): from the static equilibrium the
+    steady-state test ends these speeds as steady_irregular (residuals above the tolerance that
+    have stopped changing, statistics that do not drift) well before the 400-revolution cap;
+    integrated on to the cap, the motion is still not periodic there: its orbit residual stays
+    above the tolerance, and the classifier does not call it periodic."""
+    case = _study_case("norub_g1_c10um")
+    system = build_system(case, rpm)
+    cap = float(case.integration.max_transient_revolutions)
+    rec, state = run_operating_point(system)
+    st = rec.settling
+    assert st.verdict == "steady_irregular" and st.transient_revolutions < 0.75 * cap, (st.verdict, st.transient_revolutions)
+    rest = cap - st.transient_revolutions
+    on = build_system(_study_case("norub_g1_c10um", min_transient_revolutions=rest, max_transient_revolutions=rest + 1),
+                      rpm, like=system)
+    rec_cap, _ = run_operating_point(on, state)
+    assert rec_cap.settling.verdict != "settled"
+    assert rec_cap.settling.residual > float(case.integration.settle_tolerance)
+    label, stride = classifier_section(on)
+    n_sec = int(len(rec_cap.t) // on.steps_per_revolution)
+    sec = section_samples(on, rec_cap, n_sec)[label].reshape(-1, 2, 2)
+    q = rec_cap.q.reshape(len(rec_cap.t), 2, 2)
+    f0 = on.reference_omega / (2 * np.pi) / float(on.forcing_period())
+    for j in range(2):
+        ind = regime_indicators(rec_cap.t, q[:, j], sec[:, j], stride, f0, on.steps_per_revolution, REGIME_DEFAULTS, 2)
+        assert not _class(ind).startswith("period"), (j, REGIMES[ind["regime_code"]])

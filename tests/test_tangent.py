@@ -140,3 +140,19 @@ def test_on_a_linear_engine_the_monodromy_is_the_discrete_map_and_tends_to_exp_l
         errors.append(max(np.min(np.abs(mu - np.exp(l * T))) / abs(np.exp(l * T)) for l in slow))
     assert errors[1] < errors[0] / 3, errors
     assert errors[1] < 1e-2, errors
+
+
+def test_the_lyapunov_exponent_of_a_linear_engine_is_its_slowest_decay_rate():
+    """On a linear engine (linear supports, no rub) every tangent vector decays as the least
+    damped mode does: the largest Lyapunov exponent by the exact tangent is that mode's
+    ``Re(lambda)`` (negative), window after window once the faster modes have died out."""
+    from rotorstudy.solver.linearised import linearised_links, state_matrix
+    from rotorstudy.solver.lyapunov import largest_lyapunov_exponent
+
+    system = _system("linear", False, 12000.0, reduced=True)
+    lam = np.linalg.eigvals(state_matrix(system, linearised_links(system)))
+    slowest = float(np.max(lam.real))
+    est = largest_lyapunov_exponent(system, start_state(system), revolutions=400, windows=8)
+    assert slowest < 0
+    np.testing.assert_allclose(est.window_exponents[-3:], slowest, rtol=0.03)
+    assert not est.positive()

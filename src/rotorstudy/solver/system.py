@@ -117,8 +117,9 @@ class System:
                        kmat, dmat)
         dq, dv = np.atleast_2d(dq).T, np.atleast_2d(dv).T
         dr, drd = self.B.T @ dq, self.B.T @ dv
-        dg = -(np.einsum("lij,ljk->lik", kmat, dr.reshape(nl, 2, -1))
-               + np.einsum("lij,ljk->lik", dmat, drd.reshape(nl, 2, -1))).reshape(2 * nl, -1)
+        k = dq.shape[1]
+        dg = -(np.einsum("lij,ljk->lik", kmat, dr.reshape(nl, 2, k))
+               + np.einsum("lij,ljk->lik", dmat, drd.reshape(nl, 2, k))).reshape(2 * nl, k)
         a = self.assembly
         return np.linalg.solve(a.M, self.B @ dg - self.Ct @ dv - a.K @ dq).T
 
