@@ -156,3 +156,23 @@ def test_the_lyapunov_exponent_of_a_linear_engine_is_its_slowest_decay_rate():
     assert slowest < 0
     np.testing.assert_allclose(est.window_exponents[-3:], slowest, rtol=0.03)
     assert not est.positive()
+
+
+def test_shooting_by_the_tangent_finds_the_orbit_and_multipliers_of_the_differences():
+    """Shooting and the Floquet multipliers with the monodromy products by the exact tangent
+    (``ShootingOptions(monodromy="tangent")``) find the orbit that the directional differences
+    find, and the same largest multipliers (linear supports + rub, reduced model)."""
+    from rotorstudy.orbits import ShootingOptions, shoot
+    from rotorstudy.solver.engine_orbits import engine_problem
+
+    system = _system("linear", True, 20100.0, reduced=True)
+    state = start_state(system)
+    advance(system, state, 20000)
+    problem = engine_problem(system.case, state.angles)
+    x0 = np.concatenate([state.q, state.v])
+    found = {how: shoot(problem, 20100.0, x0, ShootingOptions(monodromy=how, multipliers=4))
+             for how in ("differences", "tangent")}
+    (o_fd, mu_fd), (o_t, mu_t) = found["differences"], found["tangent"]
+    assert o_fd.converged and o_t.converged
+    assert np.abs(o_t.x - o_fd.x).max() <= 1e-6 * np.abs(o_fd.x).max()
+    np.testing.assert_allclose(np.abs(mu_t), np.abs(mu_fd), rtol=1e-4)

@@ -55,9 +55,11 @@ class ShootingOptions:
     eig_tol : float
         ARPACK's tolerance on them.
     monodromy : str
-        How the products with the monodromy matrix are taken: ``tangent`` (the problem's exact
-        tangent of the flow, where it has one; differences where not) or ``differences``
-        (directional differences of step ``fd_step`` always).
+        How the products with the monodromy matrix are taken: ``differences`` (directional
+        differences of step ``fd_step``; the default: on the engine as fast per product as one
+        flow) or ``tangent`` (the problem's exact tangent of the flow where it has one, else
+        differences; on the engine a product costs the flow and its tangent, 1.7-2.4 flows
+        measured, for the same number of products).
     """
 
     tol: float = 1e-8
@@ -67,7 +69,7 @@ class ShootingOptions:
     max_krylov: int = 80
     multipliers: int = 6
     eig_tol: float = 1e-6
-    monodromy: str = "tangent"
+    monodromy: str = "differences"
 
     def __post_init__(self):
         if self.monodromy not in MONODROMY_PRODUCTS:
@@ -241,8 +243,8 @@ def periodic_orbit(flow, x0, scale, options: ShootingOptions = ShootingOptions()
         Converged when ``max |Phi_T(x) - x| / scale <= options.tol``; the Newton updates, the
         directional differences and the linear solves as it says.
     tangent : callable, optional
-        The flow's exact tangent, ``(x, V) -> (Phi(x), V dPhi/dx^T)``: the products with the
-        monodromy matrix then need no difference step (with ``options.monodromy`` tangent).
+        The flow's exact tangent, ``(x, V) -> (Phi(x), V dPhi/dx^T)``: with ``options.monodromy``
+        tangent, the products with the monodromy matrix then need no difference step.
 
     Returns
     -------
