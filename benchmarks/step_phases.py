@@ -1,0 +1,157 @@
+"""Where a step's time goes, phase by phase, on this machine.
+
+    python benchmarks/step_phases.py [--rpm 8400] [--calls 200000] [--json out.json]
+
+Each phase kernel of the generalized-alpha step is timed alone, on the arrays of a settled
+operating point (nonlinear supports, no rub, the paper's Group 1), in a compiled loop of
+``--calls`` calls, for the full and the reduced model; the per-step count of each phase
+(force evaluations, Newton updates, factorizations) comes from a run of 5000 steps there, so
+that the table's last column adds up to an estimate of the step, printed beside the measured
+step. Medians of 5 repeats, in microseconds.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from numba import njit
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _timed(fn, *args, repeat=5):
+    fn(*args)  # compile
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn(*args)
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times))
+
+
+def phases(reduced: bool, rpm: float, calls: int) -> dict:
+    from rotorstudy.forces.links import link_forces, link_phases
+    from rotorstudy.solver import build_system, case_from_dict
+    from rotorstudy.solver.linear_step import (_add_columns, _block_solve, _fused_history, _history_product)
+    from rotorstudy.solver.link_solve import _lu_solve, _newton_matrix
+    from rotorstudy.solver.simulate import advance, start_state
+
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from run import BASE  # the benchmark's case (nonlinear supports, Group 1)
+
+    doc = dict(BASE)
+    if reduced:
+        doc["reduction"] = {"max_frequency": 10000.0}
+    s = build_system(case_from_dict(doc), rpm)
+    st = start_state(s)
+    advance(s, st, 20000)
+    run = advance(s, st, 5000)
+    per_step = {k: v / 5000 for k, v in run.work.items()}
+    t0 = time.perf_counter()
+    advance(s, st, 20000)
+    step_us = (time.perf_counter() - t0) / 20000 * 1e6
+    sa = s.step_arrays
+    L = s.links
+    n, m2, nl = s.n, len(sa["dof_a"]), L.n
+    q = st.q[sa["perm"]].copy()
+    uw, uw_rows, out = np.ones((n, 2)) * 1e-6, np.ones((2, n)) * 1e-6, np.zeros(n)
+    fused = sa["blk_hist"].shape[0] > 0
+
+    @njit
+    def loop_history(k, ptr, idx, val, uw, aq, f, out):
+        for _ in range(k):
+            _history_product(ptr, idx, val, uw, aq, 0.5, f, 1.0, out)
+
+    @njit
+    def loop_block(k, starts, blocks, rhs, out):
+        for _ in range(k):
+            _block_solve(starts, blocks, rhs, out)
+
+    @njit
+    def loop_fused(k, starts, blocks, uw_rows, q, qf, out):
+        for _ in range(k):
+            _fused_history(starts, blocks, uw_rows, q, 0.5, qf, out)
+
+    @njit
+    def loop_columns(k, PT, ranges, g, out):
+        for _ in range(k):
+            _add_columns(PT, ranges, g, out)
+
+    @njit
+    def loop_forces(k, r, rd, t, kinds, params, omegas, angle0, dirs, phase, g, km, dm):
+        for i in range(k):
+            link_phases(t + 1e-7 * i, kinds, params, omegas, angle0, phase)
+            link_forces(r, rd, phase, kinds, params, omegas, dirs, g, km, dm)
+
+    @njit
+    def loop_lu_solve(k, jac, piv, b):
+        for _ in range(k):
+            _lu_solve(jac, piv, b)
+
+    @njit
+    def loop_newton_matrix(k, S, km, dm, cv, jac, piv, work):
+        for _ in range(k):
+            _newton_matrix(S, km, dm, cv, jac, piv, work)
+
+    r = np.zeros(m2)
+    rd = np.zeros(m2)
+    for i in range(m2):
+        a_, b_ = sa["dof_a"][i], sa["dof_b"][i]
+        r[i] = (q[a_] if a_ >= 0 else 0.0) - (q[b_] if b_ >= 0 else 0.0)
+    g, km, dm, phase = np.zeros(m2), np.zeros((nl, 2, 2)), np.zeros((nl, 2, 2)), np.zeros((nl, 2))
+    angle0 = np.asarray(st.angles, float)
+    jac, piv, work = np.zeros((m2, m2)), np.zeros(m2, np.int64), np.zeros(m2)
+    link_forces(r, rd, phase, L.kinds, L.params, s.omegas, L.dirs, g, km, dm)
+    _newton_matrix(sa["S"], km, dm, 1e3, jac, piv, work)
+    rows = {}
+    if fused:
+        rows["fused history and A^-1 (dense blocks)"] = (_timed(loop_fused, calls, sa["blk_start"], sa["blk_hist"], uw_rows,
+                                                                 q, sa["q_force"], out), 1.0)
+    else:
+        rows["history product (sparse, two columns)"] = (_timed(loop_history, calls, sa["h_ptr"], sa["h_idx"], sa["h_val"], uw,
+                                                                out.copy(), sa["f_const"], out), 1.0)
+        rows["A^-1 rhs by blocks"] = (_timed(loop_block, calls, sa["blk_start"], sa["blk_inv"], out.copy() + 1e-6, out), 1.0)
+    rows["P g (link columns)"] = (_timed(loop_columns, calls, sa["PT"], sa["p_ranges"], g, out), 1.0)
+    rows["all link forces (with their phases)"] = (_timed(loop_forces, calls, r, rd, 0.0, L.kinds, L.params, s.omegas,
+                                                           angle0, L.dirs, phase, g, km, dm), per_step["link_evaluations"])
+    rows[f"Newton update (LU solve, {m2} x {m2})"] = (_timed(loop_lu_solve, calls, jac, piv, np.ones(m2)),
+                                                     per_step["newton_updates"])
+    rows["Newton matrix and its LU"] = (_timed(loop_newton_matrix, calls, sa["S"], km, dm, 1e3, jac.copy(), piv, work),
+                                        per_step["factorizations"])
+    table = {k: {"us_per_call": t / calls * 1e6, "per_step": c, "us_per_step": t / calls * 1e6 * c} for k, (t, c) in rows.items()}
+    return dict(model="reduced" if reduced else "full", dofs=int(n), link_coordinates=int(m2), rpm=rpm,
+                measured_step_us=step_us, phases=table, per_step=per_step,
+                sum_of_phases_us=sum(v["us_per_step"] for v in table.values()))
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--rpm", type=float, default=8400.0, help="reference spool speed, rpm")
+    ap.add_argument("--calls", type=int, default=200000, help="calls per timed loop")
+    ap.add_argument("--json", default=str(ROOT / "results" / "benchmarks" / "step_phases.json"), help="JSON output")
+    args = ap.parse_args(argv)
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from run import cpu_model
+
+    res = dict(cpu=cpu_model(), models=[phases(red, args.rpm, args.calls) for red in (False, True)])
+    for m in res["models"]:
+        print(f"\n{m['model']} model ({m['dofs']} DOFs, {m['link_coordinates']} link coordinates), {m['rpm']:g} rpm, "
+              f"{res['cpu']}")
+        print(f"{'phase':<44} {'us per call':>12} {'per step':>9} {'us per step':>12}")
+        for k, v in m["phases"].items():
+            print(f"{k:<44} {v['us_per_call']:>12.3f} {v['per_step']:>9.2f} {v['us_per_step']:>12.3f}")
+        print(f"{'sum (predictor, update: not timed)':<44} {'':>12} {'':>9} {m['sum_of_phases_us']:>12.3f}")
+        print(f"{'measured step':<44} {'':>12} {'':>9} {m['measured_step_us']:>12.3f}")
+    out = Path(args.json)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(res, indent=2))
+    print(f"\nwrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
