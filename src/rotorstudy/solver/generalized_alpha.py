@@ -173,7 +173,7 @@ def generalized_alpha_run(q, v, a, t0, dt, n_steps, rho_inf, linear, loads, link
     if not fused:
         _effective_product(linear.h_ptr, linear.h_idx, linear.a_val, q, aq)
     if n_tan > 0:
-        tangent_start(tangent, linear, links, fused, r, rd, phase, jw)
+        tangent_start(tangent, linear, links, fused, r, rd, phase, tw, jw)
 
     for step in range(n_steps):
         t_0 = t0 + step * dt

@@ -193,12 +193,12 @@ def advance(system: System, state: State, n_steps: int, rec_dofs=None, newton_to
     record = Recording(rec_idx, 1 if rec_dofs is not None else 0, rec_q, rec_v, rec_eps)
     tol = integ.newton_tol if newton_tol is None else min(integ.newton_tol, float(newton_tol))
     m2 = sa["dof_a"].shape[0]
-    if tangent is None:
-        tan = no_tangent(q.shape[0], m2)
+    if tangent is None:  # no vectors: the run never reads the loads they would see
+        tan, linear0, loads0 = no_tangent(q.shape[0], m2), linear, loads
     else:
         dq, dv, da = (np.ascontiguousarray(np.atleast_2d(d)[:, perm]) for d in tangent)
         tan = Tangent(dq, dv, da, np.zeros((dq.shape[0], m2)), np.zeros_like(dq))
-    linear0, loads0 = zero_loads(linear, loads)
+        linear0, loads0 = zero_loads(linear, loads)
     status, done, newton, eps_peak, evaluations, factorizations = generalized_alpha_run(
         q, v, a, 0.0, system.dt, int(n_steps), sa["rho_inf"], linear, loads, links, record,
         NewtonOptions(float(tol), int(integ.newton_max)), tan, linear0, loads0)

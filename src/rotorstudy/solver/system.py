@@ -18,7 +18,8 @@ from ..engine.model import Engine, load_engine
 from ..engine.reduction import component_modes
 from ..forces import bearing, rub
 from ..forces import kinds as kinds_registry
-from ..forces.links import BEARING, N_PARAMS, PHASE_SOURCE, RUB, direction_table, link_forces_at, share_phases
+from ..forces.links import (BEARING, N_PARAMS, PHASE_SOURCE, RUB, direction_table, link_forces, link_jacobians,
+                            link_phases, share_phases)
 from ..yamlio import raise_problems
 from .case import MAX_STEPS_PER_REVOLUTION, Case, CaseError, reference_problems
 from .linear_step import (_block_solve, alpha_parameters, block_inverse, block_order, column_ranges,
@@ -83,8 +84,11 @@ class System:
             f[iy] += amp * np.sin(angles[sp] + ph)
         return f
 
-    def link_state(self, q: np.ndarray, v: np.ndarray, angles: np.ndarray):
-        """Link forces ``g`` and derivatives at a full state with the spools at ``angles`` (NumPy side)."""
+    def link_state(self, q: np.ndarray, v: np.ndarray, angles: np.ndarray, complete: bool = False):
+        """Link forces ``g`` and derivatives ``(kmat, dmat)`` at a full state with the spools at
+        ``angles`` (NumPy side), and the largest SFD eccentricity ratio. ``complete``: every
+        link's whole Jacobian, the SFD films' position stiffness included
+        (:func:`~rotorstudy.forces.links.link_jacobians`), as the exact tangent needs it."""
         r = self.B.T @ q
         rd = self.B.T @ v
         nl = self.links.n
@@ -92,8 +96,10 @@ class System:
         kmat = np.zeros((nl, 2, 2))
         dmat = np.zeros((nl, 2, 2))
         L = self.links
-        eps = link_forces_at(r, rd, 0.0, L.kinds, L.params, self.omegas, np.asarray(angles, float), L.dirs,
-                             np.zeros((nl, 2)), g, kmat, dmat)
+        phase = np.zeros((nl, 2))
+        link_phases(0.0, L.kinds, L.params, self.omegas, np.asarray(angles, float), phase)
+        forces = link_jacobians if complete else link_forces
+        eps = forces(r, rd, phase, L.kinds, L.params, self.omegas, L.dirs, g, kmat, dmat)
         return g, kmat, dmat, eps
 
     def acceleration(self, q: np.ndarray, v: np.ndarray, angles: np.ndarray) -> np.ndarray:
@@ -105,16 +111,9 @@ class System:
     def acceleration_tangent(self, q: np.ndarray, v: np.ndarray, angles: np.ndarray, dq, dv) -> np.ndarray:
         """The derivative of :meth:`acceleration` along ``(dq, dv)`` (rows of tangent vectors, or
         one): ``M^-1 (-K dq - Ct dv - B (K_l B^T dq + D_l B^T dv))`` with every link's complete
-        Jacobians at the state (:func:`~rotorstudy.forces.links.link_jacobians`)."""
-        from ..forces.links import link_jacobians, link_phases
-
-        L = self.links
-        nl = L.n
-        phase = np.zeros((nl, 2))
-        link_phases(0.0, L.kinds, L.params, self.omegas, np.asarray(angles, float), phase)
-        kmat, dmat = np.zeros((nl, 2, 2)), np.zeros((nl, 2, 2))
-        link_jacobians(self.B.T @ q, self.B.T @ v, phase, L.kinds, L.params, self.omegas, L.dirs, np.zeros(2 * nl),
-                       kmat, dmat)
+        Jacobians at the state (:meth:`link_state` ``complete``)."""
+        _, kmat, dmat, _ = self.link_state(q, v, angles, complete=True)
+        nl = self.links.n
         dq, dv = np.atleast_2d(dq).T, np.atleast_2d(dv).T
         dr, drd = self.B.T @ dq, self.B.T @ dv
         k = dq.shape[1]

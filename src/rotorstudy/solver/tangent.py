@@ -37,7 +37,7 @@ Tangent = namedtuple("Tangent", ["dq", "dv", "da", "dg", "aq"])
 
 #: the tangent phase's work arrays (one vector at a time)
 TangentWork = namedtuple("TangentWork", ["q_hat", "v_hat", "uw", "uw_rows", "rhs", "q_lin", "r_lin", "r_hat",
-                                         "rd_hat", "g_scaled", "dr", "drd", "jac"])
+                                         "rd_hat", "g_scaled", "dr", "drd"])
 
 
 def no_tangent(n: int, m2: int) -> Tangent:
@@ -50,26 +50,30 @@ def tangent_work(n, m2, nl):
     """A :class:`TangentWork` and the :class:`~.link_solve.NewtonWork` of the tangent's link
     Jacobians and matrix."""
     tw = TangentWork(np.empty(n), np.empty(n), np.empty((n, 2)), np.empty((2, n)), np.empty(n), np.empty(n),
-                     np.empty(m2), np.empty(m2), np.empty(m2), np.empty(m2), np.empty(m2), np.empty(m2), np.empty(m2))
+                     np.empty(m2), np.empty(m2), np.empty(m2), np.empty(m2), np.empty(m2), np.empty(m2))
     return tw, newton_work(m2, nl)
 
 
 @njit(cache=True, _nrt=False)
-def tangent_start(tangent, linear, links, fused, r, rd, phase, jw):
+def _force_tangent(kmat, dmat, dr, drd, dg):
+    """``dg = -(K dr + D drd)``, link by link (``kmat``, ``dmat``: (L, 2, 2))."""
+    for l in range(kmat.shape[0]):
+        k = kmat[l]
+        d = dmat[l]
+        for i in range(2):
+            dg[2 * l + i] = -(k[i, 0] * dr[2 * l] + k[i, 1] * dr[2 * l + 1] + d[i, 0] * drd[2 * l]
+                              + d[i, 1] * drd[2 * l + 1])
+
+
+@njit(cache=True, _nrt=False)
+def tangent_start(tangent, linear, links, fused, r, rd, phase, tw, jw):
     """The tangents of the run's first link forces ``g0 = g(r0, rd0, t0)`` (``phase`` at ``t0``)
     and, for the sparse form, ``A dq0``."""
-    m2 = r.shape[0]
     link_jacobians(r, rd, phase, links.kinds, links.params, links.omegas, links.dirs, jw.res, jw.kmat, jw.dmat)
     for j in range(tangent.dq.shape[0]):
-        dg = tangent.dg[j]
-        _gather(tangent.dq[j], links.dof_a, links.dof_b, jw.delta)
-        _gather(tangent.dv[j], links.dof_a, links.dof_b, jw.r_try)
-        for l in range(m2 // 2):
-            k = jw.kmat[l]
-            d = jw.dmat[l]
-            for i in range(2):
-                dg[2 * l + i] = -(k[i, 0] * jw.delta[2 * l] + k[i, 1] * jw.delta[2 * l + 1]
-                                  + d[i, 0] * jw.r_try[2 * l] + d[i, 1] * jw.r_try[2 * l + 1])
+        _gather(tangent.dq[j], links.dof_a, links.dof_b, tw.dr)
+        _gather(tangent.dv[j], links.dof_a, links.dof_b, tw.drd)
+        _force_tangent(jw.kmat, jw.dmat, tw.dr, tw.drd, tangent.dg[j])
         if not fused:
             _effective_product(linear.h_ptr, linear.h_idx, linear.a_val, tangent.dq[j], tangent.aq[j])
 
@@ -114,12 +118,7 @@ def _link_tangent(links, cv, jw, tw, dg):
     _lu_solve(jw.jac, jw.piv, b)
     for i in range(m2):
         tw.drd[i] = tw.rd_hat[i] + cv * (b[i] - tw.r_hat[i])
-    for l in range(m2 // 2):
-        k = jw.kmat[l]
-        d = jw.dmat[l]
-        for i in range(2):
-            dg[2 * l + i] = -(k[i, 0] * b[2 * l] + k[i, 1] * b[2 * l + 1] + d[i, 0] * tw.drd[2 * l]
-                              + d[i, 1] * tw.drd[2 * l + 1])
+    _force_tangent(jw.kmat, jw.dmat, b, tw.drd, dg)
 
 
 @njit(cache=True, _nrt=False)
@@ -155,12 +154,11 @@ def zero_loads(linear, loads):
 
 
 def step_tangent_reference(system, state, dx, steps: int = 1, newton_tol: float = 1e-13):
-    """The readable twin: the tangent ``(dq, dv, da, dg)`` of ``steps`` steps from ``state`` of
-    the rows of ``dx = (dq, dv, da)`` (k, 3n; assembly order), by dense NumPy algebra from the
+    """The readable twin: the tangent of ``steps`` steps from ``state`` of the rows of
+    ``dx = (dq, dv, da)`` (k, 3n; assembly order), by dense NumPy algebra from the
     scheme's equations, one step at a time (each primal step by :func:`~.simulate.advance` with
     the link solve's tolerance ``newton_tol``). ``dg0`` follows from ``(dq, dv)`` at the state.
     Returns the rows ``(dq, dv, da)`` after the steps (k, 3n). For tests: slow."""
-    from ..forces.links import link_phases
     from .linear_step import alpha_parameters
     from .simulate import advance
 
@@ -175,15 +173,10 @@ def step_tangent_reference(system, state, dx, steps: int = 1, newton_tol: float 
     A = K + cv * Ct + cm * M
     Ainv_B = np.linalg.solve(A, B)
     S = B.T @ Ainv_B
-    L = system.links
-    nl = L.n
+    nl = system.links.n
 
-    def jacobians(q, v, t, angles0):
-        r, rd = B.T @ q, B.T @ v
-        g, km, dm = np.zeros(2 * nl), np.zeros((nl, 2, 2)), np.zeros((nl, 2, 2))
-        phase = np.zeros((nl, 2))
-        link_phases(t, L.kinds, L.params, system.omegas, angles0, phase)
-        link_jacobians(r, rd, phase, L.kinds, L.params, system.omegas, L.dirs, g, km, dm)
+    def jacobians(st):
+        _, km, dm, _ = system.link_state(st.q, st.v, st.angles, complete=True)
         blk = np.zeros((2 * nl, 2 * nl))
         dblk = np.zeros((2 * nl, 2 * nl))
         for l in range(nl):
@@ -194,14 +187,11 @@ def step_tangent_reference(system, state, dx, steps: int = 1, newton_tol: float 
     dx = np.atleast_2d(np.asarray(dx, float))
     dq, dv, da = dx[:, :n].T.copy(), dx[:, n:2 * n].T.copy(), dx[:, 2 * n:].T.copy()
     st = state.copy()
-    angles0 = np.asarray(st.angles, float).copy()
-    t_local = 0.0
-    K0, D0 = jacobians(st.q, st.v, t_local, angles0)
+    K0, D0 = jacobians(st)
     dg = -K0 @ (B.T @ dq) - D0 @ (B.T @ dv)
     for _ in range(steps):
         advance(system, st, 1, newton_tol=newton_tol)
-        t_local += dt
-        K1, D1 = jacobians(st.q, st.v, t_local, angles0)
+        K1, D1 = jacobians(st)
         dq_hat = dq + dt * dv + dt * dt * (0.5 - beta) * da
         dv_hat = dv + dt * (1.0 - gamma) * da
         du = (1.0 - am) * cq * dq_hat - am * da + af * cm * dq
