@@ -40,14 +40,12 @@ def main(argv=None) -> int:
     seconds = job_seconds(Path(args.results))
     if not seconds:
         raise SystemExit(f"{args.results}/benchmarks/snakemake: no benchmark files; run the study first")
+    from rotorstudy.io import write_csv
+
     rev = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True).stdout.strip()
-    with open(args.output, "w", newline="") as f:
-        f.write(f"# wall seconds per job of the study in {args.results} (written at commit {rev or 'unknown'}, "
-                f"{platform.processor() or platform.machine()}, {date.today()}); benchmarks/expected_work.py\n")
-        w = csv.writer(f)
-        w.writerow(["job", "seconds"])
-        for job, s in sorted(seconds.items()):
-            w.writerow([job, f"{s:.2f}"])
+    write_csv(args.output, [{"job": job, "seconds": f"{s:.2f}"} for job, s in sorted(seconds.items())], ["job", "seconds"],
+              [f"wall seconds per job of the study in {args.results} (written at commit {rev or 'unknown'}, "
+               f"{platform.processor() or platform.machine()}, {date.today()}); benchmarks/expected_work.py"])
     print(f"wrote {args.output}: {len(seconds)} jobs, {sum(seconds.values()):.0f} s in all")
     return 0
 
