@@ -1,4 +1,4 @@
-"""Command line: ``rotorstudy modal|campbell|calibrate|table3|run|orbit|plot``."""
+"""Command line: ``rotorstudy modal|campbell|calibrate|reconstruct|table3|run|orbit|branch|plot``."""
 from __future__ import annotations
 
 import argparse
@@ -62,6 +62,64 @@ def _cmd_calibrate(args) -> int:
         write_factors(args.engine, res.factors)
         print(f"wrote the factors into {args.engine}")
     return 0 if not short else 1
+
+
+def _cmd_reconstruct(args) -> int:
+    import dataclasses
+
+    from . import __version__
+    from .io import code_revision, write_netcdf
+    from .io import write_csv
+    from .plots import save, search_figure
+    from .reconstruction import (SearchSpace, critical_mode_record, search, search_dataset, within_table3,
+                                 write_design)
+
+    space = SearchSpace.from_file(args.search)
+    changes = {k: v for k, v in (("generations", args.generations), ("seed", args.seed),
+                                 ("workers", args.workers)) if v is not None}
+    if changes:
+        try:
+            space = dataclasses.replace(space, options=dataclasses.replace(space.options, **changes))
+        except ValueError as exc:
+            raise CommandLineError(f"{args.search}: {exc}") from exc
+    check_output(args.output, [args.search, space.engine_path])
+    o = space.options
+    print(f"rotorstudy reconstruct: {len(space.parameters)} parameters of {space.engine_path}, "
+          f"{o.generations} generations of {max(5, o.population * len(space.parameters))} designs, seed {o.seed}, "
+          f"{o.workers} worker(s)", flush=True)
+    last = [0.0]
+
+    def progress(msg):
+        if time.perf_counter() - last[0] >= PROGRESS_EVERY_S:
+            last[0] = time.perf_counter()
+            print(f"  {msg}", flush=True)
+
+    res = search(space, progress)
+    ds = search_dataset(res, {"rotorstudy_version": __version__, "code_revision": code_revision()})
+    write_netcdf(ds, args.output)
+    meet_t3 = within_table3(res)
+    modes = critical_mode_record(res, meet_t3[:args.modes])
+    out = Path(args.output)
+    if modes:
+        write_csv(out.with_name(out.stem + "_critical_modes.csv"), modes, list(modes[0]), [
+            f"the mode each critical speed is, for the {len(modes) // len(res.critical_targets_rpm)} best-scoring "
+            f"of the {len(meet_t3)} buildable designs within Table 3's tolerance ({args.search});",
+            "mount_strain_share: the strain share of the springs to ground in the forward mode the spool's unbalance",
+            "drives at the critical speed (rotorstudy.reconstruction.critical_mode_record)"])
+    save(search_figure(ds, modes), out.with_suffix(".png"))
+    best = res.best
+    print(f"{len(res.designs)} designs in {res.seconds:.0f} s; {sum(d.meets for d in res.designs)} meet every "
+          f"target; best score {best.score:.4g}; wrote {args.output}")
+    for k, v in best.factors.items():
+        print(f"{k:>20} = {v:.4g}")
+    for e in res.errors_percent(best):
+        print(f"  error {e:+.2f} %")
+    if best.short_mm > 0:
+        print(f"  not buildable: {best.short_mm:.3f} mm short")
+    if args.write:
+        write_design(space.engine_path, space, best.factors)
+        print(f"wrote the best design into {space.engine_path}")
+    return 0 if best.meets else 1
 
 
 def _cmd_table3(args) -> int:
@@ -250,6 +308,18 @@ def build_parser() -> argparse.ArgumentParser:
     k.add_argument("--write", action="store_true", help="write the fitted factors into the engine file")
     k.add_argument("--from-one", action="store_true", help="start from factors of 1 (the bare reconstruction)")
     k.set_defaults(func=_cmd_calibrate)
+
+    rc = sub.add_parser("reconstruct", help="search the values the paper leaves out against its linear results")
+    rc.add_argument("search", help="search YAML file (format: config/README.md, 'Reconstruction search')")
+    rc.add_argument("-o", "--output", default="results/reconstruction/search.nc",
+                    help="netCDF file of every evaluated design")
+    rc.add_argument("--generations", type=int, default=None, help="generations (default: the search file's)")
+    rc.add_argument("--seed", type=int, default=None, help="seed (default: the search file's)")
+    rc.add_argument("--workers", type=int, default=None, help="processes (default: the search file's)")
+    rc.add_argument("--modes", type=int, default=200,
+                    help="how many of the best designs within Table 3's tolerance get their critical modes analysed")
+    rc.add_argument("--write", action="store_true", help="write the best design's values into the engine file")
+    rc.set_defaults(func=_cmd_reconstruct)
 
     t = sub.add_parser("table3", help="the paper's Table 3 from the linear model")
     t.add_argument("engine", help="engine YAML file (format: config/README.md)")

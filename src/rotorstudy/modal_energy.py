@@ -158,6 +158,33 @@ def table3_rows(engine_path, nodes: list, ref_node: int) -> list:
                             a.M_parts, a.dofs, nodes, ref_node, distinct=True)
 
 
+def excited_critical_modes(engine, case_keys: dict, filename: str, critical: list, nodes: list) -> list:
+    """For each ``(node, spool, spool_rpm)`` of ``critical``: the linearised engine of the
+    critical-speed case at that speed, its mode rows and the mode the spool's unbalance drives
+    there (the forward mode nearest the spool's frequency): ``(system, lin, rows, mode row)``."""
+    from .calibration import critical_speed_system
+    from .engine.kinematics import RPM, spool_speeds
+    from .solver import build_system
+    from .solver.linearised import linearised_links
+
+    base = critical_speed_system(engine, case_keys, filename)
+    per = {s: w / RPM for s, w in spool_speeds(engine, 1.0, base.case.speed_ratio).items()}
+    out = []
+    for node, spool, spool_rpm in critical:
+        system = build_system(base.case, float(spool_rpm) / per[spool], engine=engine)
+        lin = linearised_links(system)
+        rows = system_mode_rows(f"linearised engine at {spool} {spool_rpm:.0f} rpm (node {node} critical)", system,
+                                lin, nodes, int(node))
+        out.append((system, lin, rows, excited_mode(rows, float(spool_rpm) / 60.0)))
+    return out
+
+
+def ground_spring_share(row: dict, engine) -> float:
+    """Strain share of a mode row held by the springs to ground (the engine's mounts)."""
+    return float(sum(row.get(f"strain_{s.name}", 0.0) for s in engine.springs if s.nodes[1] is None
+                     or s.nodes[0] is None))
+
+
 def critical_mode_rows(engine_path, critical_rows: list, nodes: list) -> tuple:
     """The linearised engine of the critical-speed case (the engine file's ``calibration.
     critical_speeds``) at each linearised critical speed: ``(mode rows, columns per critical
@@ -165,26 +192,17 @@ def critical_mode_rows(engine_path, critical_rows: list, nodes: list) -> tuple:
     spool's frequency): frequency, whirl, damping ratio, its largest strain shares."""
     from pathlib import Path
 
-    from .calibration import critical_speed_system, critical_targets
+    from .calibration import critical_targets
     from .engine import load_engine
-    from .engine.kinematics import RPM, spool_speeds
-    from .solver import build_system
-    from .solver.linearised import linearised_links
     from .yamlio import load_yaml
 
     doc = load_yaml(Path(engine_path).read_bytes())
     engine = load_engine(engine_path)
     _, keys, _ = critical_targets(doc.get("calibration", {}))
-    base = critical_speed_system(engine, keys, str(engine_path))
-    per = {s: w / RPM for s, w in spool_speeds(engine, 1.0, base.case.speed_ratio).items()}
+    found = excited_critical_modes(engine, keys, str(engine_path),
+                                   [(c["node"], c["spool"], float(c["linearised_rpm"])) for c in critical_rows], nodes)
     all_rows, columns, shapes = [], [], []
-    for c in critical_rows:
-        rpm = float(c["linearised_rpm"]) / per[c["spool"]]
-        system = build_system(base.case, rpm, engine=engine)
-        lin = linearised_links(system)
-        rows = system_mode_rows(f"linearised engine at {c['spool']} {c['linearised_rpm']:.0f} rpm "
-                                f"(node {c['node']} critical)", system, lin, nodes, int(c["node"]))
-        m = excited_mode(rows, float(c["linearised_rpm"]) / 60.0)
+    for c, (system, lin, rows, m) in zip(critical_rows, found):
         all_rows += rows
         columns.append(dict(mode_frequency_hz=round(m["frequency_hz"], 2), mode_whirl=round(m["whirl"], 3),
                             mode_damping_ratio=round(m["damping_ratio"], 5), mode_strain_shares=strain_summary(m)))

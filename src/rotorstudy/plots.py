@@ -373,6 +373,48 @@ def critical_modes_figure(shapes: list):
     return fig
 
 
+def search_figure(ds, mode_rows: list):
+    """The reconstruction search's record: each critical speed's error against the largest Table 3
+    error of every evaluated buildable design (the tolerance box shaded), and, for the designs that
+    meet Table 3, the mount share of the mode each critical speed is against its error."""
+    plt = _plt()
+    targets = ds["target_critical_speed"].values
+    tf, tc = float(ds.attrs["frequency_tolerance"]), float(ds.attrs["critical_speed_tolerance"])
+    ok = (ds["short_of_buildable"].values <= 0) & np.isfinite(ds["score"].values)
+    t3 = 100 * np.max(np.abs(ds["frequency"].values / ds["target_frequency"].values - 1), axis=1)
+    crit = 100 * (ds["critical_speed"].values / targets - 1)
+    fig, axes = plt.subplots(2, len(targets), figsize=(5.2 * len(targets), 8.2), squeeze=False)
+    for j in range(len(targets)):
+        ax = axes[0, j]
+        ax.axvspan(-100 * tc, 100 * tc, color="g", alpha=0.08)
+        ax.axhspan(0, 100 * tf, color="g", alpha=0.08)
+        ax.plot(crit[ok, j], t3[ok], ".", ms=2, color="0.4", label=f"{int(ok.sum())} buildable designs")
+        best = int(np.nanargmin(ds["score"].values))
+        ax.plot(crit[best, j], t3[best], "r*", ms=10, label="best score")
+        ax.set_yscale("log")
+        ax.set_xlabel(f"critical speed {j + 1} error (%), target {targets[j]:.0f} rpm")
+        ax.set_ylabel("largest Table 3 error (%)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+        ax = axes[1, j]
+        rows = [r for r in mode_rows if r["target"] == j]
+        ax.axvspan(-100 * tc, 100 * tc, color="g", alpha=0.08)
+        if rows:
+            sc = ax.scatter([r["critical_error_percent"] for r in rows], [r["mount_strain_share"] for r in rows],
+                            c=[r["mode_frequency_hz"] for r in rows], s=10, cmap="viridis")
+            fig.colorbar(sc, ax=ax, label="mode frequency (Hz)")
+            node = rows[0]["node"]
+            ax.set_title(f"node {node}: the designs within Table 3's tolerance ({len(rows)})", fontsize=9)
+        ax.set_xlabel(f"critical speed {j + 1} error (%)")
+        ax.set_ylabel("strain share of the mounts in its mode")
+        ax.set_ylim(-0.02, 1.02)
+        ax.grid(alpha=0.3)
+    fig.suptitle(f"reconstruction search: {ds.sizes['design']} designs ({ds.attrs.get('search_file', '')})",
+                 fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
 def _outer_radius(engine, node: int) -> float:
     """Outer radius (m) of the beam at a node: the larger of its neighbouring elements'."""
     comp = engine.node_component.get(node)

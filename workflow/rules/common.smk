@@ -31,8 +31,10 @@ except ConfigError as exc:  # a bad config is the user's to fix: the message, no
 PKG = HERE / "src" / "rotorstudy"
 LEAF_MODULES = {"plots": ["plots.py"], "comparison": ["comparison.py"], "linear": ["linear.py", "plots.py"],
                 "calibration": ["calibration.py"],
-                "cli": ["cli.py", "calibration.py", "linear.py", "plots.py", "study/branches.py"],
+                "cli": ["cli.py", "calibration.py", "linear.py", "plots.py", "study/branches.py", "reconstruction.py",
+                        "modal_energy.py"],
                 "modal_energy": ["modal_energy.py", "calibration.py", "linear.py", "plots.py"],
+                "reconstruction": ["reconstruction.py", "calibration.py", "modal_energy.py", "linear.py", "plots.py"],
                 "study.sfd": ["study/sfd.py"], "study.branches": ["study/branches.py"]}
 _LEAF_FILES = {str(PKG / f) for files in LEAF_MODULES.values() for f in files}
 CORE_CODE = sorted(f for f in glob.glob(str(PKG / "**" / "*.py"), recursive=True)

@@ -200,6 +200,9 @@ properties:
             springs:
               type: array
               items: {type: string}
+            point_masses:
+              type: array
+              items: {type: string}
             keys:
               type: array
               items: {enum: [od, id, length, kx, ky, cx, cy, mass]}

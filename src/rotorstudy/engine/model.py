@@ -192,19 +192,32 @@ def apply_calibration(doc: dict, filename: str) -> dict:
     cal = doc.get("calibration")
     if not cal:
         return doc
+    return apply_factors(doc, {k: f["value"] for k, f in cal["factors"].items()}, cal["factors"], filename,
+                         "calibration.factors")
+
+
+def apply_factors(doc: dict, values: dict, factors: dict, filename: str, where: str) -> dict:
+    """A copy of ``doc`` with the values each factor names multiplied by ``values[name]``.
+
+    A factor (``factors[name]``, the engine file's ``calibration.factors`` format) names
+    ``keys`` of the ``elements`` (indices; default all) of ``components``, of ``springs`` and of
+    ``point_masses`` (by name), and may give ``bounds`` for its value. ``where`` is the factors'
+    place in their file, for the messages.
+    """
     doc = copy.deepcopy(doc)
     comps = {c["name"]: c for c in doc["components"]}
-    springs = {s["name"]: s for s in doc.get("springs", []) or []}
-    for fname, factor in cal["factors"].items():
-        value = factor["value"]
+    sections = {"springs": {s["name"]: s for s in doc.get("springs", []) or []},
+                "point_masses": {p["name"]: p for p in doc.get("point_masses", []) or [] if "name" in p}}
+    for fname, factor in factors.items():
+        value = values[fname]
         lo, hi = factor.get("bounds", (0.0, float("inf")))
         if not lo <= value <= hi:
-            raise EngineError(f"{filename}: calibration.factors.{fname}.value: {value!r} is outside the factor's "
+            raise EngineError(f"{filename}: {where}.{fname}.value: {value!r} is outside the factor's "
                               f"own bounds; allowed: {lo} <= value <= {hi}")
         for cname in factor.get("components", []):
             if cname not in comps:
                 raise EngineError(
-                    f"{filename}: calibration.factors.{fname}.components: unknown component {cname!r}; "
+                    f"{filename}: {where}.{fname}.components: unknown component {cname!r}; "
                     f"allowed: {', '.join(comps)}"
                 )
             elements = comps[cname]["elements"]
@@ -212,21 +225,22 @@ def apply_calibration(doc: dict, filename: str) -> dict:
             for ei in chosen:
                 if not 0 <= ei < len(elements):
                     raise EngineError(
-                        f"{filename}: calibration.factors.{fname}.elements: index {ei} is not an element of "
+                        f"{filename}: {where}.{fname}.elements: index {ei} is not an element of "
                         f"{cname}; allowed: 0..{len(elements) - 1}")
                 el = elements[ei]
                 for k in factor["keys"]:
                     if k in el:
                         el[k] = el[k] * value
-        for sname in factor.get("springs", []):
-            if sname not in springs:
-                raise EngineError(
-                    f"{filename}: calibration.factors.{fname}.springs: unknown spring {sname!r}; "
-                    f"allowed: {', '.join(springs)}"
-                )
-            for k in factor["keys"]:
-                if k in springs[sname]:
-                    springs[sname][k] = springs[sname][k] * value
+        for section, entries in sections.items():
+            for ename in factor.get(section, []):
+                if ename not in entries:
+                    raise EngineError(
+                        f"{filename}: {where}.{fname}.{section}: unknown entry {ename!r}; "
+                        f"allowed: {', '.join(entries)}"
+                    )
+                for k in factor["keys"]:
+                    if k in entries[ename]:
+                        entries[ename][k] = entries[ename][k] * value
     return doc
 
 
