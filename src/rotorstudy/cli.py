@@ -76,7 +76,7 @@ def _cmd_reconstruct(args) -> int:
 
     space = SearchSpace.from_file(args.search)
     changes = {k: v for k, v in (("generations", args.generations), ("seed", args.seed),
-                                 ("workers", args.workers)) if v is not None}
+                                 ("workers", args.workers), ("frequencies", args.frequencies)) if v is not None}
     if changes:
         try:
             space = dataclasses.replace(space, options=dataclasses.replace(space.options, **changes))
@@ -316,6 +316,8 @@ def build_parser() -> argparse.ArgumentParser:
     rc.add_argument("--generations", type=int, default=None, help="generations (default: the search file's)")
     rc.add_argument("--seed", type=int, default=None, help="seed (default: the search file's)")
     rc.add_argument("--workers", type=int, default=None, help="processes (default: the search file's)")
+    rc.add_argument("--frequencies", choices=["target", "constraint"], default=None,
+                    help="Table 3 as targets in the score, or as a constraint (default: the search file's)")
     rc.add_argument("--modes", type=int, default=200,
                     help="how many of the best designs within Table 3's tolerance get their critical modes analysed")
     rc.add_argument("--write", action="store_true", help="write the best design's values into the engine file")
