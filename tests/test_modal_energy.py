@@ -61,3 +61,28 @@ def test_engine_shares_add_up_to_the_whole():
         assert strain == pytest.approx(1.0, abs=1e-9) and kinetic == pytest.approx(1.0, abs=1e-9)
     near = min((r for r in rows if r["whirl"] > 0), key=lambda r: abs(r["frequency_hz"] - 196.0))
     assert abs(near["frequency_hz"] - 196.0) < 5.0 and near["strain_cage6"] > 0.2
+
+
+@pytest.mark.parametrize("spool, node, rpm", [("rotor1", 5, 11789.0), ("rotor2", 14, 12480.0)])
+def test_the_modes_terms_add_up_to_the_unbalance_response(spool, node, rpm):
+    """The modal expansion of the linearised engine's response to one spool's unbalance (every
+    eigenvalue's term) equals the response solved directly (solver.linearised), and the mode that
+    contributes most at the critical speeds is the one the critical-speed table names: rotor1's
+    the SFD-cage mode near 196 Hz, rotor2's the rear-mount mode near 139 Hz."""
+    from rotorstudy.engine.kinematics import RPM, spool_speeds
+    from rotorstudy.modal_energy import driven_mode, unbalance_mode_contributions
+    from rotorstudy.solver.linearised import unbalance_response
+
+    s = build_system(case_from_dict(FIG10A), rpm)
+    lin = linearised_links(s)
+    _, terms = unbalance_mode_contributions(s, lin, spool, node, max_hz=None)
+    direct = unbalance_response(s, [rpm], [node], lin, spool=spool)[0, 0]  # 2 |Y|
+    assert 2 * abs(terms.sum()) == pytest.approx(direct, rel=1e-7)
+    rows = system_mode_rows("critical", s, lin, [5, 14], node)
+    m = driven_mode(s, lin, rows, spool, node)
+    w_hz = spool_speeds(s.engine, rpm, s.case.speed_ratio)[spool] / RPM / 60.0
+    assert m["whirl"] > 0 and abs(m["frequency_hz"] - w_hz) < 0.05 * w_hz
+    if spool == "rotor1":
+        assert m["strain_cage6"] > 0.2
+    else:
+        assert m["strain_mount_rear"] > 0.5

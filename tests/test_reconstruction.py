@@ -139,6 +139,18 @@ def test_a_small_search_is_reproducible_and_keeps_every_design(tmp_path, engine_
     assert ds.sizes["design"] == 10 and ds["frequency"].attrs["units"] == "Hz"
     assert ds["critical_speed"].attrs["units"] == "rpm" and ds.attrs["rotorstudy_version"] == "test"
     np.testing.assert_allclose(ds["score"].values, [d.score for d in a.designs])
+    # the record read back (rotorstudy reconstruct --analyse) is the same record
+    path = tmp_path / "search.nc"
+    ds.to_netcdf(path)
+    import xarray as xr
+
+    from rotorstudy.reconstruction import SearchResult
+    with xr.open_dataset(path) as stored:
+        back = SearchResult.from_dataset(stored.load(), space)
+    for d, e in zip(back.designs, a.designs):
+        assert d.factors == pytest.approx(e.factors, rel=1e-15)
+    assert [d.score for d in back.designs] == [d.score for d in a.designs]
+    assert back.best.factors == a.best.factors
 
 
 def test_writing_a_design_into_the_engine_file_keeps_its_layout_and_gives_its_values(tmp_path, engine_path):

@@ -71,8 +71,8 @@ def _cmd_reconstruct(args) -> int:
     from .io import code_revision, write_netcdf
     from .io import write_csv
     from .plots import save, search_figure
-    from .reconstruction import (SearchSpace, critical_mode_record, search, search_dataset, within_table3,
-                                 write_design)
+    from .reconstruction import (SearchResult, SearchSpace, critical_mode_record, search, search_dataset,
+                                 within_table3, write_design)
 
     space = SearchSpace.from_file(args.search)
     changes = {k: v for k, v in (("generations", args.generations), ("seed", args.seed),
@@ -82,34 +82,43 @@ def _cmd_reconstruct(args) -> int:
             space = dataclasses.replace(space, options=dataclasses.replace(space.options, **changes))
         except ValueError as exc:
             raise CommandLineError(f"{args.search}: {exc}") from exc
-    check_output(args.output, [args.search, space.engine_path])
-    o = space.options
-    print(f"rotorstudy reconstruct: {len(space.parameters)} parameters of {space.engine_path}, "
-          f"{o.generations} generations of {max(5, o.population * len(space.parameters))} designs, seed {o.seed}, "
-          f"{o.workers} worker(s)", flush=True)
-    last = [0.0]
+    if args.analyse:
+        import xarray as xr
 
-    def progress(msg):
-        if time.perf_counter() - last[0] >= PROGRESS_EVERY_S:
-            last[0] = time.perf_counter()
-            print(f"  {msg}", flush=True)
+        with xr.open_dataset(args.analyse) as stored:
+            ds = stored.load()
+        res = SearchResult.from_dataset(ds, space)
+        print(f"rotorstudy reconstruct: the record {args.analyse} ({len(res.designs)} designs), analysed again",
+              flush=True)
+    else:
+        check_output(args.output, [args.search, space.engine_path])
+        o = space.options
+        print(f"rotorstudy reconstruct: {len(space.parameters)} parameters of {space.engine_path}, "
+              f"{o.generations} generations of {max(5, o.population * len(space.parameters))} designs, "
+              f"seed {o.seed}, {o.workers} worker(s)", flush=True)
+        last = [0.0]
 
-    res = search(space, progress)
-    ds = search_dataset(res, {"rotorstudy_version": __version__, "code_revision": code_revision()})
-    write_netcdf(ds, args.output)
+        def progress(msg):
+            if time.perf_counter() - last[0] >= PROGRESS_EVERY_S:
+                last[0] = time.perf_counter()
+                print(f"  {msg}", flush=True)
+
+        res = search(space, progress)
+        ds = search_dataset(res, {"rotorstudy_version": __version__, "code_revision": code_revision()})
+        write_netcdf(ds, args.output)
     meet_t3 = within_table3(res)
     modes = critical_mode_record(res, meet_t3[:args.modes])
-    out = Path(args.output)
+    out = Path(args.analyse or args.output)
     if modes:
         write_csv(out.with_name(out.stem + "_critical_modes.csv"), modes, list(modes[0]), [
             f"the mode each critical speed is, for the {len(modes) // len(res.critical_targets_rpm)} best-scoring "
             f"of the {len(meet_t3)} buildable designs within Table 3's tolerance ({args.search});",
-            "mount_strain_share: the strain share of the springs to ground in the forward mode the spool's unbalance",
-            "drives at the critical speed (rotorstudy.reconstruction.critical_mode_record)"])
+            "mount_strain_share: the strain share of the springs to ground in the mode that contributes most to the",
+            "node's response to its spool's unbalance at the critical speed (rotorstudy.reconstruction.critical_mode_record)"])
     save(search_figure(ds, modes), out.with_suffix(".png"))
     best = res.best
     print(f"{len(res.designs)} designs in {res.seconds:.0f} s; {sum(d.meets for d in res.designs)} meet every "
-          f"target; best score {best.score:.4g}; wrote {args.output}")
+          f"target; best score {best.score:.4g}; wrote {out}")
     for k, v in best.factors.items():
         print(f"{k:>20} = {v:.4g}")
     for e in res.errors_percent(best):
@@ -318,6 +327,8 @@ def build_parser() -> argparse.ArgumentParser:
     rc.add_argument("--workers", type=int, default=None, help="processes (default: the search file's)")
     rc.add_argument("--frequencies", choices=["target", "constraint"], default=None,
                     help="Table 3 as targets in the score, or as a constraint (default: the search file's)")
+    rc.add_argument("--analyse", default=None, metavar="RECORD",
+                    help="no new search: analyse this record of an earlier one again (its modes, its figure)")
     rc.add_argument("--modes", type=int, default=200,
                     help="how many of the best designs within Table 3's tolerance get their critical modes analysed")
     rc.add_argument("--write", action="store_true", help="write the best design's values into the engine file")

@@ -121,10 +121,57 @@ def system_mode_rows(label: str, system, lin, nodes: list, ref_node: int, max_hz
                             sfds, max_hz)
 
 
-def excited_mode(rows: list, frequency_hz: float) -> dict:
-    """The forward mode nearest ``frequency_hz`` (an unbalance drives forward whirl)."""
-    forward = [r for r in rows if r["whirl"] > 0] or rows
-    return min(forward, key=lambda r: abs(r["frequency_hz"] - frequency_hz))
+def unbalance_mode_contributions(system, lin, spool: str, node: int, max_hz: float | None = MAX_MODE_HZ) -> tuple:
+    """The ``y`` phasor (m) of ``node`` that each mode contributes to the linearised engine's
+    steady response to ``spool``'s unbalances at the system's speed: ``(lambda, terms)``, the
+    modes of :func:`modes` in its order (``max_hz=None``: every eigenvalue, whose terms add up to
+    the response).
+
+    With the state ``z = (q, q')``, ``z' = A z + b e^(i w t)``, the response is
+    ``sum_j v_j (u_j^H b) / ((i w - lambda_j) u_j^H v_j)`` over the right and left eigenvectors
+    ``v_j``, ``u_j`` of ``A``; the sum runs over all of them, and this returns the terms of the
+    modes with ``0 < Im lambda <= 2 pi max_hz``. Two modes of nearly one frequency are told
+    apart by how much the unbalance drives each at the node, not by their frequencies.
+    """
+    import scipy.linalg
+
+    a = system.assembly
+    n = system.n
+    names = list(system.engine.spools)
+    M, K, D = a.M, a.K + lin.K, system.Ct + lin.C
+    minv = np.linalg.inv(M)
+    A = np.zeros((2 * n, 2 * n))
+    A[:n, n:] = np.eye(n)
+    A[n:, :n] = -minv @ K
+    A[n:, n:] = -minv @ D
+    lam, left, right = scipy.linalg.eig(A, left=True, right=True)
+    F = np.zeros(n, complex)
+    w = None
+    for (ix, jy), value, ph, sp in zip(system.exc_dofs, system.exc_amp, system.exc_phase, system.exc_spool):
+        if names[sp] == spool:
+            w = float(system.omegas[sp])
+            F[ix] += value * np.exp(1j * ph)
+            F[jy] += -1j * value * np.exp(1j * ph)
+    if w is None:
+        raise ValueError(f"{system.describe()}: no unbalance on spool {spool!r}")
+    b = np.concatenate([np.zeros(n, complex), minv @ F])
+    iy = a.dofs.indices([(node, "y")])[0]
+    if max_hz is not None:
+        keep = (lam.imag > 1e-6) & (lam.imag <= 2 * np.pi * max_hz)
+        order = np.argsort(lam.imag[keep])
+        lam, left, right = lam[keep][order], left[:, keep][:, order], right[:, keep][:, order]
+    norm = np.einsum("ij,ij->j", left.conj(), right)
+    return lam, right[iy] * (left.conj().T @ b) / ((1j * w - lam) * norm)
+
+
+def driven_mode(system, lin, rows: list, spool: str, node: int) -> dict:
+    """The mode row (of :func:`system_mode_rows` for the same system) that contributes most to
+    ``node``'s response to ``spool``'s unbalance (:func:`unbalance_mode_contributions`)."""
+    _, terms = unbalance_mode_contributions(system, lin, spool, node)
+    c = np.abs(terms)
+    if len(c) != len(rows):
+        raise ValueError(f"{system.describe()}: {len(c)} modes against {len(rows)} rows")
+    return rows[int(np.argmax(c))]
 
 
 def mode_shape(system, lin, mode: int, max_hz: float = MAX_MODE_HZ) -> dict:
@@ -161,7 +208,8 @@ def table3_rows(engine_path, nodes: list, ref_node: int) -> list:
 def excited_critical_modes(engine, case_keys: dict, filename: str, critical: list, nodes: list) -> list:
     """For each ``(node, spool, spool_rpm)`` of ``critical``: the linearised engine of the
     critical-speed case at that speed, its mode rows and the mode the spool's unbalance drives
-    there (the forward mode nearest the spool's frequency): ``(system, lin, rows, mode row)``."""
+    there (the one that contributes most to the node's response, :func:`driven_mode`):
+    ``(system, lin, rows, mode row)``."""
     from .calibration import critical_speed_system
     from .engine.kinematics import RPM, spool_speeds
     from .solver import build_system
@@ -175,7 +223,7 @@ def excited_critical_modes(engine, case_keys: dict, filename: str, critical: lis
         lin = linearised_links(system)
         rows = system_mode_rows(f"linearised engine at {spool} {spool_rpm:.0f} rpm (node {node} critical)", system,
                                 lin, nodes, int(node))
-        out.append((system, lin, rows, excited_mode(rows, float(spool_rpm) / 60.0)))
+        out.append((system, lin, rows, driven_mode(system, lin, rows, spool, int(node))))
     return out
 
 
@@ -188,8 +236,9 @@ def ground_spring_share(row: dict, engine) -> float:
 def critical_mode_rows(engine_path, critical_rows: list, nodes: list) -> tuple:
     """The linearised engine of the critical-speed case (the engine file's ``calibration.
     critical_speeds``) at each linearised critical speed: ``(mode rows, columns per critical
-    row, (title, mode_shape) per critical row)``; the columns name the mode the critical speed is (the forward mode nearest its
-    spool's frequency): frequency, whirl, damping ratio, its largest strain shares."""
+    row, (title, mode_shape) per critical row)``; the columns name the mode the critical speed is
+    (the one that contributes most to the node's response there, :func:`driven_mode`):
+    frequency, whirl, damping ratio, its largest strain shares."""
     from pathlib import Path
 
     from .calibration import critical_targets

@@ -232,6 +232,22 @@ class SearchResult:
     def best(self) -> Design:
         return min(self.designs, key=lambda d: d.score)
 
+    @classmethod
+    def from_dataset(cls, ds, space: SearchSpace) -> "SearchResult":
+        """The record of :func:`search_dataset` read back (for its analysis without a new search)."""
+        if list(ds["parameter"].values) != space.names:
+            raise EngineError(f"{space.path}: parameters: the record has {list(ds['parameter'].values)}; "
+                              f"allowed: the search file's {space.names}")
+        res = cls(space, ds["target_frequency"].values, ds["target_critical_speed"].values,
+                  (float(ds.attrs["frequency_tolerance"]), float(ds.attrs["critical_speed_tolerance"])),
+                  seconds=float(ds.attrs.get("seconds", 0.0)))
+        for i in range(ds.sizes["design"]):
+            res.designs.append(Design(dict(zip(space.names, map(float, ds["factor"].values[i]))),
+                                      ds["frequency"].values[i], ds["critical_speed"].values[i],
+                                      float(ds["short_of_buildable"].values[i]), float(ds["score"].values[i]),
+                                      bool(ds["meets"].values[i])))
+        return res
+
     def errors_percent(self, d: Design) -> np.ndarray:
         return np.concatenate([100 * (d.frequencies_hz / self.targets_hz - 1),
                                100 * (d.critical_rpm / self.critical_targets_rpm - 1)])
@@ -369,8 +385,9 @@ def within_table3(result: SearchResult) -> list:
 
 def critical_mode_record(result: SearchResult, designs: list) -> list:
     """What each critical speed of ``designs`` (``(index, design)`` pairs of the record) is: per design and target,
-    the frequency of the forward mode its spool's unbalance drives at the critical speed, that
-    mode's largest strain share, and the share held by the springs to ground (the mounts).
+    the frequency of the mode that contributes most to the node's response to its spool's
+    unbalance at the critical speed (:func:`rotorstudy.modal_energy.driven_mode`), that mode's
+    largest strain shares, and the share held by the springs to ground (the mounts).
 
     Returns rows (dicts) for a CSV.
     """

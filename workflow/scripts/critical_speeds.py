@@ -17,8 +17,8 @@ write_csv(snakemake.output.table, rows, fields, [
     "first critical speeds (rpm of each spool): the paper's (Sec 4.1.3); the linear resonance of the engine",
     "linearised at its static equilibrium (node y at its own spool's order, that spool's unbalances alone); and",
     "the first peak of the nonlinear run-up sweep at the same order (Figs 10a/11a configuration), sweep_fold true",
-    "where the run-up drops off a hardening branch right after it. mode_*: the forward mode of the linearised",
-    "engine nearest the spool's frequency at the linear resonance, and its largest strain-energy shares",
+    "where the run-up drops off a hardening branch right after it. mode_*: the mode of the linearised engine",
+    "that contributes most to the node's response at the linear resonance, and its largest strain-energy shares",
     "(results/tables/modal_energy.csv has every part); the Campbell crossings are in campbell_crossings.csv"])
 energy = table3_rows(snakemake.input.engine, snakemake.params.nodes, snakemake.params.nodes[0]) + modes
 fields = list(dict.fromkeys(k for r in energy for k in r))
