@@ -373,23 +373,23 @@ def critical_modes_figure(shapes: list):
     return fig
 
 
-def search_figure(ds, mode_rows: list):
-    """The reconstruction search's record: each critical speed's error against the largest Table 3
+def search_figure(record, mode_rows: list):
+    """The reconstruction search's record (:func:`rotorstudy.reconstruction.search_dataset`): each critical speed's error against the largest Table 3
     error of every evaluated buildable design (the tolerance box shaded), and, for the designs that
     meet Table 3, the mount share of the mode each critical speed is against its error."""
     plt = _plt()
-    targets = ds["target_critical_speed"].values
-    tf, tc = float(ds.attrs["frequency_tolerance"]), float(ds.attrs["critical_speed_tolerance"])
-    ok = (ds["short_of_buildable"].values <= 0) & np.isfinite(ds["score"].values)
-    t3 = 100 * np.max(np.abs(ds["frequency"].values / ds["target_frequency"].values - 1), axis=1)
-    crit = 100 * (ds["critical_speed"].values / targets - 1)
+    targets = record["target_critical_speed"].values
+    tf, tc = float(record.attrs["frequency_tolerance"]), float(record.attrs["critical_speed_tolerance"])
+    ok = (record["short_of_buildable"].values <= 0) & np.isfinite(record["score"].values)
+    t3 = 100 * np.max(np.abs(record["frequency"].values / record["target_frequency"].values - 1), axis=1)
+    crit = 100 * (record["critical_speed"].values / targets - 1)
     fig, axes = plt.subplots(2, len(targets), figsize=(5.2 * len(targets), 8.2), squeeze=False)
     for j in range(len(targets)):
         ax = axes[0, j]
         ax.axvspan(-100 * tc, 100 * tc, color="g", alpha=0.08)
         ax.axhspan(0, 100 * tf, color="g", alpha=0.08)
         ax.plot(crit[ok, j], t3[ok], ".", ms=2, color="0.4", label=f"{int(ok.sum())} buildable designs")
-        best = int(np.nanargmin(ds["score"].values))
+        best = int(np.nanargmin(record["score"].values))
         ax.plot(crit[best, j], t3[best], "r*", ms=10, label="best score")
         ax.set_yscale("log")
         ax.set_xlabel(f"critical speed {j + 1} error (%), target {targets[j]:.0f} rpm")
@@ -409,7 +409,7 @@ def search_figure(ds, mode_rows: list):
         ax.set_ylabel("strain share of the mounts in its mode")
         ax.set_ylim(-0.02, 1.02)
         ax.grid(alpha=0.3)
-    fig.suptitle(f"reconstruction search: {ds.sizes['design']} designs ({ds.attrs.get('search_file', '')})",
+    fig.suptitle(f"reconstruction search: {record.sizes['design']} designs ({record.attrs.get('search_file', '')})",
                  fontsize=10)
     fig.tight_layout()
     return fig

@@ -235,8 +235,9 @@ class SearchResult:
     @classmethod
     def from_dataset(cls, ds, space: SearchSpace) -> "SearchResult":
         """The record of :func:`search_dataset` read back (for its analysis without a new search)."""
-        if list(ds["parameter"].values) != space.names:
-            raise EngineError(f"{space.path}: parameters: the record has {list(ds['parameter'].values)}; "
+        stored = [str(p) for p in ds["parameter"].values]
+        if stored != space.names:
+            raise EngineError(f"{space.path}: parameters: the record has {stored}; "
                               f"allowed: the search file's {space.names}")
         res = cls(space, ds["target_frequency"].values, ds["target_critical_speed"].values,
                   (float(ds.attrs["frequency_tolerance"]), float(ds.attrs["critical_speed_tolerance"])),
