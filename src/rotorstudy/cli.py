@@ -68,8 +68,7 @@ def _cmd_reconstruct(args) -> int:
     import dataclasses
 
     from . import __version__
-    from .io import code_revision, write_netcdf
-    from .io import write_csv
+    from .io import code_revision, write_csv, write_netcdf
     from .plots import save, search_figure
     from .reconstruction import (SearchResult, SearchSpace, critical_mode_record, search, search_dataset,
                                  within_table3, write_design)

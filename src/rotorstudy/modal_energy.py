@@ -44,13 +44,10 @@ def structure_parts(assembly) -> dict:
 def modes(M, K, D, max_hz: float = MAX_MODE_HZ) -> tuple:
     """The modes with ``0 < Im lambda <= 2 pi max_hz``, by frequency: ``(lambda, phi)`` with
     ``phi`` the displacement part of each right eigenvector (columns)."""
+    from .solver.linearised import first_order_matrix
+
     n = len(M)
-    minv = np.linalg.inv(M)
-    A = np.zeros((2 * n, 2 * n))
-    A[:n, n:] = np.eye(n)
-    A[n:, :n] = -minv @ K
-    A[n:, n:] = -minv @ D
-    lam, vec = np.linalg.eig(A)
+    lam, vec = np.linalg.eig(first_order_matrix(M, K, D))
     keep = (lam.imag > 1e-6) & (lam.imag <= 2 * np.pi * max_hz)
     order = np.argsort(lam.imag[keep])
     return lam[keep][order], vec[:n, keep][:, order]
@@ -135,26 +132,15 @@ def unbalance_mode_contributions(system, lin, spool: str, node: int, max_hz: flo
     """
     import scipy.linalg
 
+    from .solver.linearised import state_matrix, unbalance_load
+
     a = system.assembly
-    n = system.n
     names = list(system.engine.spools)
-    M, K, D = a.M, a.K + lin.K, system.Ct + lin.C
-    minv = np.linalg.inv(M)
-    A = np.zeros((2 * n, 2 * n))
-    A[:n, n:] = np.eye(n)
-    A[n:, :n] = -minv @ K
-    A[n:, n:] = -minv @ D
-    lam, left, right = scipy.linalg.eig(A, left=True, right=True)
-    F = np.zeros(n, complex)
-    w = None
-    for (ix, jy), value, ph, sp in zip(system.exc_dofs, system.exc_amp, system.exc_phase, system.exc_spool):
-        if names[sp] == spool:
-            w = float(system.omegas[sp])
-            F[ix] += value * np.exp(1j * ph)
-            F[jy] += -1j * value * np.exp(1j * ph)
-    if w is None:
+    if spool not in {names[sp] for sp in system.exc_spool}:
         raise ValueError(f"{system.describe()}: no unbalance on spool {spool!r}")
-    b = np.concatenate([np.zeros(n, complex), minv @ F])
+    w = float(system.omegas[names.index(spool)])
+    lam, left, right = scipy.linalg.eig(state_matrix(system, lin), left=True, right=True)
+    b = np.concatenate([np.zeros(system.n, complex), np.linalg.solve(a.M, unbalance_load(system, spool, w))])
     iy = a.dofs.indices([(node, "y")])[0]
     if max_hz is not None:
         keep = (lam.imag > 1e-6) & (lam.imag <= 2 * np.pi * max_hz)
@@ -166,12 +152,13 @@ def unbalance_mode_contributions(system, lin, spool: str, node: int, max_hz: flo
 
 def driven_mode(system, lin, rows: list, spool: str, node: int) -> dict:
     """The mode row (of :func:`system_mode_rows` for the same system) that contributes most to
-    ``node``'s response to ``spool``'s unbalance (:func:`unbalance_mode_contributions`)."""
-    _, terms = unbalance_mode_contributions(system, lin, spool, node)
-    c = np.abs(terms)
-    if len(c) != len(rows):
-        raise ValueError(f"{system.describe()}: {len(c)} modes against {len(rows)} rows")
-    return rows[int(np.argmax(c))]
+    ``node``'s response to ``spool``'s unbalance (:func:`unbalance_mode_contributions`); the row
+    is the one of that eigenvalue's frequency (the two come from separate eigen-solves)."""
+    lam, terms = unbalance_mode_contributions(system, lin, spool, node)
+    if len(terms) != len(rows):
+        raise ValueError(f"{system.describe()}: {len(terms)} modes against {len(rows)} rows")
+    f = float(lam[int(np.argmax(np.abs(terms)))].imag) / (2 * np.pi)
+    return min(rows, key=lambda r: abs(r["frequency_hz"] - f))
 
 
 def mode_shape(system, lin, mode: int, max_hz: float = MAX_MODE_HZ) -> dict:
@@ -229,8 +216,7 @@ def excited_critical_modes(engine, case_keys: dict, filename: str, critical: lis
 
 def ground_spring_share(row: dict, engine) -> float:
     """Strain share of a mode row held by the springs to ground (the engine's mounts)."""
-    return float(sum(row.get(f"strain_{s.name}", 0.0) for s in engine.springs if s.nodes[1] is None
-                     or s.nodes[0] is None))
+    return float(sum(row.get(f"strain_{s.name}", 0.0) for s in engine.springs if s.nodes[1] is None))
 
 
 def critical_mode_rows(engine_path, critical_rows: list, nodes: list) -> tuple:

@@ -82,16 +82,35 @@ def linearised_links(system: System, q_static: np.ndarray | None = None) -> Line
     return LinearisedLinks(q_static=q, K=B @ Kd @ B.T, C=B @ Cd @ B.T, k_links=k_links, c_links=c_links)
 
 
+def first_order_matrix(M: np.ndarray, K: np.ndarray, D: np.ndarray) -> np.ndarray:
+    """``[[0, I], [-M^-1 K, -M^-1 D]]``: ``M q'' + D q' + K q = f`` as ``z' = A z + (0, M^-1 f)``
+    with ``z = (q, q')``."""
+    n = len(M)
+    minv = np.linalg.inv(M)
+    A = np.zeros((2 * n, 2 * n))
+    A[:n, n:] = np.eye(n)
+    A[n:, :n] = -minv @ K
+    A[n:, n:] = -minv @ D
+    return A
+
+
 def state_matrix(system: System, lin: LinearisedLinks) -> np.ndarray:
     """First-order matrix ``[[0, I], [-M^-1 K, -M^-1 (Ct + C_links)]]`` at the system's speed."""
     a = system.assembly
-    n = system.n
-    minv = np.linalg.inv(a.M)
-    A = np.zeros((2 * n, 2 * n))
-    A[:n, n:] = np.eye(n)
-    A[n:, :n] = -minv @ (a.K + lin.K)
-    A[n:, n:] = -minv @ (system.Ct + lin.C)
-    return A
+    return first_order_matrix(a.M, a.K + lin.K, system.Ct + lin.C)
+
+
+def unbalance_load(system: System, spool: str, w: float) -> np.ndarray:
+    """Complex load phasor (N, full DOFs) of ``spool``'s unbalances whirling forward at ``w``
+    (rad/s): ``F_x = U w^2 exp(i phase)``, ``F_y = -i F_x`` at each unbalance's node."""
+    names = list(system.engine.spools)
+    F = np.zeros(system.n, complex)
+    for (ix, jy), value, ph, sp in zip(system.exc_dofs, system.exc_amp / system.exc_omega ** 2,
+                                      system.exc_phase, system.exc_spool):
+        if names[sp] == spool:
+            F[ix] += value * w * w * np.exp(1j * ph)
+            F[jy] += -1j * value * w * w * np.exp(1j * ph)
+    return F
 
 
 #: modes slower than this (Hz) are left out of the decay time: the static linearisation leaves a
@@ -154,6 +173,8 @@ def unbalance_response(system: System, rpms, nodes, lin: LinearisedLinks | None 
     K_built, C_built = linear_bearing_matrices(a, system.speeds) if system.engine.linear_bearings else (0.0, 0.0)
     iy = a.dofs.indices([(n, "y") for n in nodes])
     names = list(system.engine.spools)
+    unbalanced = {names[sp] for sp in system.exc_spool}
+    driven = [name for name in names if name in unbalanced and (spool is None or name == spool)]
     out = np.zeros((len(rpms), len(nodes)))
     period = system.spool_period()  # reference revolutions, or None
     for i, rpm in enumerate(rpms):
@@ -164,16 +185,10 @@ def unbalance_response(system: System, rpms, nodes, lin: LinearisedLinks | None 
         if system.engine.linear_bearings:
             K_lb, C_lb = linear_bearing_matrices(a, speeds)
             Ks, C = K + K_lb - K_built, C + C_lb - C_built
-        for (ix, jy), value, ph, sp in zip(system.exc_dofs, system.exc_amp / system.exc_omega ** 2,
-                                          system.exc_phase, system.exc_spool):
-            if spool is not None and names[sp] != spool:
-                continue
-            w = speeds[names[sp]]
-            F = np.zeros(system.n, complex)
-            F[ix] = value * w * w * np.exp(1j * ph)
-            F[jy] = -1j * value * w * w * np.exp(1j * ph)
-            X = np.linalg.solve(Ks - w * w * a.M + 1j * w * C, F)
-            phasors[names[sp]] = phasors.get(names[sp], 0.0) + X[iy]
+        for name in driven:
+            w = speeds[name]
+            X = np.linalg.solve(Ks - w * w * a.M + 1j * w * C, unbalance_load(system, name, w))
+            phasors[name] = X[iy]
         omegas = np.array([speeds[name] for name in phasors])
         out[i] = two_frequency_peak_to_peak(np.array(list(phasors.values())), omegas,
                                             period, float(rpm) * RPM) if phasors else 0.0
