@@ -75,15 +75,18 @@ LinkTable = namedtuple("LinkTable", ["dof_a", "dof_b", "PT", "p_ranges", "S", "k
                                      "dirs", "bound"])
 
 #: DOFs recorded every ``every`` steps (0: none) into ``q`` and ``v``, and the largest SFD
-#: eccentricity ratio each recorded step's link solve evaluated into ``eps``
-Recording = namedtuple("Recording", ["dofs", "every", "q", "v", "eps"])
+#: eccentricity ratio each recorded step's link solve evaluated into ``eps``; ``links``: every
+#: step's converged link coordinates and their predictors ``(r, r_hat, rd_hat)`` (steps, 3 x 2L),
+#: what the tangent of the step needs (:func:`~.tangent.tangent_replay`), or no rows: none kept
+Recording = namedtuple("Recording", ["dofs", "every", "q", "v", "eps", "links"])
 
 #: the constants of the scheme for a time step ``dt``: ``alpha_m, alpha_f, gamma, beta``;
 #: ``a1 = cq (q1 - q_hat)``, ``v1 = v_hat + cv (q1 - q_hat)``, ``A = K + cv Ct + cm M``; ``1 / (1 - alpha_f)``
 Scheme = namedtuple("Scheme", ["dt", "am", "af", "gamma", "beta", "cq", "cv", "cm", "inv1f"])
 
 @njit(cache=True)
-def _scheme(dt, rho_inf):
+def scheme(dt, rho_inf):
+    """The :data:`Scheme` of a time step ``dt`` (s) with spectral radius ``rho_inf`` at infinite frequency."""
     am = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0)
     af = rho_inf / (rho_inf + 1.0)
     gamma = 0.5 - am + af
@@ -113,6 +116,16 @@ def _record(record, n_rec, q, v, eps):
     return n_rec + 1
 
 
+@njit(cache=True, _nrt=False)
+def _keep_links(trajectory, step, r, r_hat, rd_hat):
+    """Row ``step`` of ``trajectory``: ``(r, r_hat, rd_hat)`` of the step just taken."""
+    m2 = r.shape[0]
+    for i in range(m2):
+        trajectory[step, i] = r[i]
+        trajectory[step, m2 + i] = r_hat[i]
+        trajectory[step, 2 * m2 + i] = rd_hat[i]
+
+
 @njit(cache=True)
 def generalized_alpha_run(q, v, a, t0, dt, n_steps, rho_inf, linear, loads, links, record, newton, tangent, linear0,
                           loads0):
@@ -140,7 +153,7 @@ def generalized_alpha_run(q, v, a, t0, dt, n_steps, rho_inf, linear, loads, link
         the Newton matrix), the largest SFD eccentricity ratio met, the evaluations of all link
         forces and the LU factorizations of the Newton matrix, over all steps.
     """
-    sc = _scheme(dt, rho_inf)
+    sc = scheme(dt, rho_inf)
     fused = linear.blk_hist.shape[0] > 0
     blk_start, blk_inv, bound = linear.blk_start, linear.blk_inv, links.bound
     kinds, params, omegas, angle0 = links.kinds, links.params, links.omegas, links.angle0
@@ -218,6 +231,8 @@ def generalized_alpha_run(q, v, a, t0, dt, n_steps, rho_inf, linear, loads, link
             return status, step + 1, newton_total, eps_peak, evaluations, factorizations
         if record.every > 0 and (step + 1) % record.every == 0:
             n_rec = _record(record, n_rec, q, v, eps)
+        if record.links.shape[0] > 0:
+            _keep_links(record.links, step, r, r_hat, rd_hat)
         if n_tan > 0:
             tangent_step(tangent, sc, fused, linear0, loads0, links, t_0, t1, r, r_hat, rd_hat, phase, tw, jw)
     return OK, n_steps, newton_total, eps_peak, evaluations, factorizations

@@ -44,8 +44,8 @@ import numpy as np
 
 from ..analysis.regimes import VERDICTS
 from .generalized_alpha import (BOUND_EXCEEDED, NEWTON_FAILED, NONFINITE, OK, SFD_CONTACT, LinearStructure, LinkTable,
-                                Loads, NewtonOptions, Recording, generalized_alpha_run)
-from .tangent import Tangent, no_tangent, zero_loads
+                                Loads, NewtonOptions, Recording, scheme, generalized_alpha_run)
+from .tangent import Tangent, linearisation_tape, no_tangent, tangent_replay, zero_loads
 from .case import MAX_RECORD_REVOLUTIONS, CaseError
 from .system import SimulationError, System, static_equilibrium
 
@@ -141,7 +141,8 @@ _REASONS = {
 class Advanced(NamedTuple):
     """What :func:`advance` returns: the recorded displacements and velocities (steps x DOFs),
     the Newton updates per step, the largest SFD eccentricity ratio of the call, per recorded
-    step the largest of that step, and the work done (:data:`WORK_COUNTS` -> count)."""
+    step the largest of that step, the work done (:data:`WORK_COUNTS` -> count) and, if asked
+    for, the run's :class:`LinkTrajectory` (else None)."""
 
     rec_q: np.ndarray
     rec_v: np.ndarray
@@ -149,21 +150,68 @@ class Advanced(NamedTuple):
     eps_peak: float
     rec_eps: np.ndarray
     work: dict
+    links: "LinkTrajectory | None" = None
+
+
+@dataclass
+class LinkTrajectory:
+    """A run's start ``(t, q, v, angles)`` and every step's converged link coordinates and their
+    predictors (``rows``: steps, 3 x 2L; block order of the links): what :func:`replay_tangent`
+    needs to carry tangent vectors along the run without running it again; ``tape``, the steps'
+    linearisations, made by the first replay (:class:`~.tangent.Linearisation`; None before)."""
+
+    t: float
+    q: np.ndarray
+    v: np.ndarray
+    angles: np.ndarray
+    rows: np.ndarray
+    tape: object = None
 
 
 #: the work counters of a run (steps, Newton updates, link-force evaluations, factorizations)
 WORK_COUNTS = ("steps", "newton_updates", "link_evaluations", "factorizations")
 
 
+def _run_inputs(system: System, angles):
+    """The kernel's structure, loads and link table for a run whose spools start at ``angles``
+    (rad), and its structure and loads without loads (what tangent vectors see)."""
+    sa = system.step_arrays
+    L = system.links
+    angle0 = np.asarray(angles, float)
+    exc_phase = system.exc_phase + angle0[system.exc_spool]
+    linear = LinearStructure(sa["h_ptr"], sa["h_idx"], sa["h_val"], sa["a_val"], sa["blk_start"], sa["blk_inv"],
+                             sa["blk_hist"], sa["q_force"])
+    loads = Loads(sa["f_const"], sa["exc_dofs"], system.exc_amp, system.exc_omega, exc_phase, sa["exc_cols"])
+    links = LinkTable(sa["dof_a"], sa["dof_b"], sa["PT"], sa["p_ranges"], sa["S"], L.kinds, L.params, system.omegas,
+                      angle0, L.dirs, L.bound)
+    return linear, loads, links
+
+
+def _tangent_in(system: System, tangent, m2: int) -> Tangent:
+    """``(dq, dv, da)`` (k, n; assembly order) as the kernel's :class:`~.tangent.Tangent` (block order)."""
+    perm = system.step_arrays["perm"]
+    dq, dv, da = (np.ascontiguousarray(np.atleast_2d(d)[:, perm]) for d in tangent)
+    return Tangent(dq, dv, da, np.zeros((dq.shape[0], m2)), np.zeros_like(dq))
+
+
+def _tangent_out(system: System, tan: Tangent, tangent) -> None:
+    """The kernel's vectors back into the caller's ``(dq, dv, da)``, in place."""
+    perm = system.step_arrays["perm"]
+    for mine, theirs in zip((tan.dq, tan.dv, tan.da), tangent):
+        np.atleast_2d(theirs)[:, perm] = mine
+
+
 def advance(system: System, state: State, n_steps: int, rec_dofs=None, newton_tol: float | None = None,
-            tangent=None) -> Advanced:
+            tangent=None, keep_links: bool = False) -> Advanced:
     """Integrate ``n_steps`` from ``state`` (in place), recording ``rec_dofs`` every step.
 
     ``newton_tol`` (m) tightens the link solve's tolerance below the case's for this call: for
     differences of nearby trajectories (shooting, Lyapunov exponents), which the solver's own
     convergence error would otherwise swamp. ``tangent``: ``(dq, dv, da)``, arrays (k, n) of k
     tangent vectors at ``state`` (assembly order), advanced in place by the exact tangent of
-    the steps (:mod:`.tangent`). Returns an :class:`Advanced`.
+    the steps (:mod:`.tangent`). ``keep_links``: also return the run's
+    :class:`LinkTrajectory` (3 x 2L numbers a step), from which :func:`replay_tangent` carries
+    tangent vectors along this run later. Returns an :class:`Advanced`.
 
     The kernel runs in local time from 0 with the spools starting at
     ``state.angles``; the state's time and angles move on by ``n_steps dt``.
@@ -181,31 +229,24 @@ def advance(system: System, state: State, n_steps: int, rec_dofs=None, newton_to
     rec_v = np.zeros((n_rec, len(rec_idx)))
     rec_eps = np.zeros(n_rec)
     perm = sa["perm"]
-    q, v, a = state.q[perm], state.v[perm], state.a[perm]  # block order (set_time_step)
-    L = system.links
-    angle0 = np.asarray(state.angles, float)
-    exc_phase = system.exc_phase + angle0[system.exc_spool]
-    linear = LinearStructure(sa["h_ptr"], sa["h_idx"], sa["h_val"], sa["a_val"], sa["blk_start"], sa["blk_inv"],
-                             sa["blk_hist"], sa["q_force"])
-    loads = Loads(sa["f_const"], sa["exc_dofs"], system.exc_amp, system.exc_omega, exc_phase, sa["exc_cols"])
-    links = LinkTable(sa["dof_a"], sa["dof_b"], sa["PT"], sa["p_ranges"], sa["S"], L.kinds, L.params, system.omegas,
-                      angle0, L.dirs, L.bound)
-    record = Recording(rec_idx, 1 if rec_dofs is not None else 0, rec_q, rec_v, rec_eps)
-    tol = integ.newton_tol if newton_tol is None else min(integ.newton_tol, float(newton_tol))
     m2 = sa["dof_a"].shape[0]
+    start = LinkTrajectory(state.t, state.q.copy(), state.v.copy(), np.asarray(state.angles, float).copy(),
+                           np.zeros((int(n_steps) if keep_links else 0, 3 * m2)))
+    q, v, a = state.q[perm], state.v[perm], state.a[perm]  # block order (set_time_step)
+    linear, loads, links = _run_inputs(system, state.angles)
+    record = Recording(rec_idx, 1 if rec_dofs is not None else 0, rec_q, rec_v, rec_eps, start.rows)
+    tol = integ.newton_tol if newton_tol is None else min(integ.newton_tol, float(newton_tol))
     if tangent is None:  # no vectors: the run never reads the loads they would see
         tan, linear0, loads0 = no_tangent(q.shape[0], m2), linear, loads
     else:
-        dq, dv, da = (np.ascontiguousarray(np.atleast_2d(d)[:, perm]) for d in tangent)
-        tan = Tangent(dq, dv, da, np.zeros((dq.shape[0], m2)), np.zeros_like(dq))
+        tan = _tangent_in(system, tangent, m2)
         linear0, loads0 = zero_loads(linear, loads)
     status, done, newton, eps_peak, evaluations, factorizations = generalized_alpha_run(
         q, v, a, 0.0, system.dt, int(n_steps), sa["rho_inf"], linear, loads, links, record,
         NewtonOptions(float(tol), int(integ.newton_max)), tan, linear0, loads0)
     state.q[perm], state.v[perm], state.a[perm] = q, v, a
     if tangent is not None:
-        for mine, theirs in zip((tan.dq, tan.dv, tan.da), tangent):
-            np.atleast_2d(theirs)[:, perm] = mine
+        _tangent_out(system, tan, tangent)
     work = dict(zip(WORK_COUNTS, (int(done), int(newton), int(evaluations), int(factorizations))))
     if status == OK and eps_peak >= float(integ.sfd_eps_limit):
         status = SFD_CONTACT
@@ -219,7 +260,28 @@ def advance(system: System, state: State, n_steps: int, rec_dofs=None, newton_to
         raise SimulationError(f"{system.describe()}: diverged at t = {t_fail:.6g} s: {reason}")
     state.t += n_steps * system.dt
     state.angles = state.angles + system.omegas * (n_steps * system.dt)
-    return Advanced(rec_q, rec_v, newton / max(n_steps, 1), eps_peak, rec_eps, work)
+    return Advanced(rec_q, rec_v, newton / max(n_steps, 1), eps_peak, rec_eps, work, start if keep_links else None)
+
+
+def replay_tangent(system: System, trajectory: LinkTrajectory, tangent) -> None:
+    """Carry the tangent vectors ``tangent = (dq, dv, da)`` (k, n; assembly order; at the
+    trajectory's start, in place) along the run that kept ``trajectory`` (:func:`advance` with
+    ``keep_links``): the same numbers as carrying them along that run, at the cost of the
+    tangent alone (no link solve; the first replay also linearises each step and keeps it,
+    8 (2L)^2 + 64 L bytes a step, which the later ones read back)."""
+    sa = system.step_arrays
+    perm = sa["perm"]
+    m2 = sa["dof_a"].shape[0]
+    linear, loads, links = _run_inputs(system, trajectory.angles)
+    linear0, loads0 = zero_loads(linear, loads)
+    tan = _tangent_in(system, tangent, m2)
+    sc = scheme(system.dt, sa["rho_inf"])
+    steps = trajectory.rows.shape[0]
+    if trajectory.tape is None:
+        trajectory.tape = linearisation_tape(steps, m2, system.links.n)
+    tangent_replay(trajectory.q[perm], trajectory.v[perm], sc, steps, linear0, loads0, links, trajectory.rows,
+                   trajectory.tape, tan)
+    _tangent_out(system, tan, tangent)
 
 
 @dataclass
@@ -511,7 +573,7 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
     recorded = 0
     while True:
         n = first if recorded == 0 else plan.check
-        rec_q, rec_v, newton, _, rec_eps, _ = count(advance(system, state, n, dofs))
+        rec_q, rec_v, newton, _, rec_eps, *_ = count(advance(system, state, n, dofs))
         newton_total += newton * n
         done += n
         recorded += n

@@ -27,7 +27,7 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
-from ..forces.links import link_jacobians
+from ..forces.links import link_jacobians, link_phases
 from .linear_step import _block_solve, _effective_product, link_predictors, linear_response_fused, linear_rhs, update_state
 from .link_solve import _gather, _lu_solve, _newton_matrix, newton_work
 
@@ -122,16 +122,19 @@ def _link_tangent(links, cv, jw, tw, dg):
 
 
 @njit(cache=True, _nrt=False)
-def tangent_step(tangent, sc, fused, linear, loads0, links, t_0, t1, r, r_hat, rd_hat, phase, tw, jw):
-    """Advance every tangent vector by the step just taken, whose converged link coordinates are
-    ``r`` with predictors ``r_hat``, ``rd_hat`` and link phases ``phase`` at ``t1``. ``linear``
-    and ``loads0`` are the run's structure and loads with zero loads (:func:`zero_loads`)."""
-    m2 = r.shape[0]
-    cv = sc.cv
-    for i in range(m2):
+def _step_linearisation(links, cv, r, r_hat, rd_hat, phase, tw, jw):
+    """The links' complete Jacobians at the step's converged ``r`` (and ``rd1``) and the factored
+    matrix ``I + S (K1 + cv D1)`` of the link equations' derivative, into ``jw``."""
+    for i in range(r.shape[0]):
         tw.drd[i] = rd_hat[i] + cv * (r[i] - r_hat[i])  # rd1, for the Jacobians
     link_jacobians(r, tw.drd, phase, links.kinds, links.params, links.omegas, links.dirs, jw.rd, jw.kmat, jw.dmat)
     _newton_matrix(links.S, jw.kmat, jw.dmat, cv, jw.jac, jw.piv, jw.lu_work)
+
+
+@njit(cache=True, _nrt=False)
+def _advance_vectors(tangent, sc, fused, linear, loads0, links, t_0, t1, tw, jw):
+    """Every tangent vector through one step, with the step's linearisation in ``jw``."""
+    cv = sc.cv
     for j in range(tangent.dq.shape[0]):
         dq, dv, da, dg, aq = tangent.dq[j], tangent.dv[j], tangent.da[j], tangent.dg[j], tangent.aq[j]
         _predict(dq, dv, da, sc.dt, sc.am, sc.af, sc.gamma, sc.beta, sc.cq, cv, sc.cm, fused, tw.q_hat, tw.v_hat,
@@ -144,6 +147,89 @@ def tangent_step(tangent, sc, fused, linear, loads0, links, t_0, t1, r, r_hat, r
         link_predictors(links, fused, tw.q_lin, tw.q_hat, tw.v_hat, tw.g_scaled, tw.r_lin, tw.r_hat, tw.rd_hat)
         _link_tangent(links, cv, jw, tw, dg)
         update_state(dq, dv, da, sc, fused, links, dg, tw.g_scaled, tw.q_lin, tw.q_hat, tw.v_hat, aq, tw.rhs)
+
+
+@njit(cache=True, _nrt=False)
+def tangent_step(tangent, sc, fused, linear, loads0, links, t_0, t1, r, r_hat, rd_hat, phase, tw, jw):
+    """Advance every tangent vector by the step just taken, whose converged link coordinates are
+    ``r`` with predictors ``r_hat``, ``rd_hat`` and link phases ``phase`` at ``t1``. ``linear``
+    and ``loads0`` are the run's structure and loads with zero loads (:func:`zero_loads`)."""
+    _step_linearisation(links, sc.cv, r, r_hat, rd_hat, phase, tw, jw)
+    _advance_vectors(tangent, sc, fused, linear, loads0, links, t_0, t1, tw, jw)
+
+
+#: every step's linearisation of a run (:func:`tangent_replay`): the links' complete Jacobians
+#: ``kmat``, ``dmat`` (steps, L, 2, 2), the factored matrix ``jac`` (steps, 2L, 2L) and its
+#: pivots ``piv``; ``filled[0]`` whether they hold the run's yet
+Linearisation = namedtuple("Linearisation", ["kmat", "dmat", "jac", "piv", "filled"])
+
+
+def linearisation_tape(n_steps: int, m2: int, nl: int) -> Linearisation:
+    """An empty :class:`Linearisation` of ``n_steps`` steps (8 (2L)^2 + 64 L bytes a step)."""
+    return Linearisation(np.zeros((n_steps, nl, 2, 2)), np.zeros((n_steps, nl, 2, 2)), np.zeros((n_steps, m2, m2)),
+                         np.zeros((n_steps, m2), dtype=np.int64), np.zeros(1, dtype=np.bool_))
+
+
+@njit(cache=True, _nrt=False)
+def _tape_step(tape, step, jw, store):
+    """Keep (``store``) or take back the step's linearisation in ``jw``."""
+    src_k, src_d, src_j, src_p = (jw.kmat, jw.dmat, jw.jac, jw.piv)
+    for l in range(src_k.shape[0]):
+        for i in range(2):
+            for c in range(2):
+                if store:
+                    tape.kmat[step, l, i, c] = src_k[l, i, c]
+                    tape.dmat[step, l, i, c] = src_d[l, i, c]
+                else:
+                    src_k[l, i, c] = tape.kmat[step, l, i, c]
+                    src_d[l, i, c] = tape.dmat[step, l, i, c]
+    for i in range(src_j.shape[0]):
+        if store:
+            tape.piv[step, i] = src_p[i]
+        else:
+            src_p[i] = tape.piv[step, i]
+        for c in range(src_j.shape[1]):
+            if store:
+                tape.jac[step, i, c] = src_j[i, c]
+            else:
+                src_j[i, c] = tape.jac[step, i, c]
+
+
+@njit(cache=True)
+def tangent_replay(q0, v0, sc, n_steps, linear0, loads0, links, trajectory, tape, tangent):
+    """Advance every tangent vector over ``n_steps`` steps of a run already made from ``(q0, v0)``
+    (block order) with the scheme ``sc`` (:data:`~.generalized_alpha.Scheme`), whose link
+    coordinates and predictors it kept (``trajectory``, :data:`~.generalized_alpha.Recording`):
+    the tangent of that run, as carried along it (the same numbers as :func:`tangent_step`),
+    without the run itself. The steps' linearisations are computed into ``tape`` the first time
+    (:class:`Linearisation`) and read back from it after that, so that a replay costs the
+    vectors alone. ``linear0``, ``loads0``: the run's structure and loads without loads
+    (:func:`zero_loads`)."""
+    fused = linear0.blk_hist.shape[0] > 0
+    n, m2, nl = q0.shape[0], links.dof_a.shape[0], links.kinds.shape[0]
+    tw, jw = tangent_work(n, m2, nl)
+    r, rd, r_hat, rd_hat = np.empty(m2), np.empty(m2), np.empty(m2), np.empty(m2)
+    phase = np.zeros((nl, 2))
+    _gather(q0, links.dof_a, links.dof_b, r)
+    _gather(v0, links.dof_a, links.dof_b, rd)
+    link_phases(0.0, links.kinds, links.params, links.omegas, links.angle0, phase)
+    tangent_start(tangent, linear0, links, fused, r, rd, phase, tw, jw)
+    taped = tape.filled[0]
+    for step in range(n_steps):
+        t_0 = step * sc.dt
+        t1 = t_0 + sc.dt
+        if taped:
+            _tape_step(tape, step, jw, False)
+        else:
+            for i in range(m2):
+                r[i] = trajectory[step, i]
+                r_hat[i] = trajectory[step, m2 + i]
+                rd_hat[i] = trajectory[step, 2 * m2 + i]
+            link_phases(t1, links.kinds, links.params, links.omegas, links.angle0, phase)
+            _step_linearisation(links, sc.cv, r, r_hat, rd_hat, phase, tw, jw)
+            _tape_step(tape, step, jw, True)
+        _advance_vectors(tangent, sc, fused, linear0, loads0, links, t_0, t1, tw, jw)
+    tape.filled[0] = True
 
 
 def zero_loads(linear, loads):
