@@ -1,7 +1,7 @@
 """What the outer rings do on the nonlinear supports (issue on periodic orbits): the largest
 Lyapunov exponent of the full state against the step, and the ring-to-housing motion.
 
-    python benchmarks/ring_rattling.py [--steps 256 1024 4096] [--json out.json]
+    python benchmarks/ring_rattling.py [--steps 256 1024 4096] [--cases study:rpm ...] [--json out.json]
 
 At speeds of Fig 10a (norub_g1_c1um) and Fig 16a (nlrub_r15_c1um) of the paper's config, for
 each steps-per-revolution: the steady state from the static equilibrium (the study's settling
@@ -77,11 +77,19 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, nargs="+", default=[256, 1024, 4096], help="steps per revolution to compare")
     ap.add_argument("--json", default=str(ROOT / "results" / "benchmarks" / "ring_rattling.json"), help="JSON output")
+    ap.add_argument("--cases", nargs="+", metavar="STUDY:RPM",
+                    default=[f"{study}:{rpm:.0f}" for study, rpm in CASES], help="the cases to run (default: all four)")
     args = ap.parse_args(argv)
+    cases = []
+    for item in args.cases:
+        study, _, rpm = item.partition(":")
+        if not rpm:
+            ap.error(f"--cases {item!r}: expected STUDY:RPM, e.g. norub_g1_c1um:14400")
+        cases.append((study, float(rpm)))
     rows = []
     print(f"{'study':<16} {'rpm':>7} {'steps':>5} {'verdict':<16} {'lambda 1/s':>11} {'+-':>8} {'per T_f':>8} "
           f"{'SFD rel pp um (min-max)':>24} {'harmonic share (min)':>21}")
-    for study, rpm in CASES:
+    for study, rpm in cases:
         for steps in args.steps:
             r = one(study, rpm, steps)
             rows.append(r)

@@ -119,51 +119,62 @@ def chunk_cost(repeat=3, reduction=None):
     return med, rpms, int(out["ds"]["steps"].values.sum())
 
 
+#: how the shooting benchmark takes its monodromy products: directional differences of the flow;
+#: the exact tangent carried along a fresh run of the flow each time (engine_flow_jvp); the exact
+#: tangent replayed along the flow already run from the same point (EngineOrbits.tangent)
+SHOOTING_METHODS = ("differences", "tangent carried", "tangent replayed")
+
+
 def shooting_cost(rpm=20100.0, repeat=3):
     """One periodic orbit by shooting and its six largest Floquet multipliers, on the engine with
     linear supports and the rub (Fig 14a's case), from the settled state of a time integration:
-    median wall times and the integrations over one forcing period (flow evaluations, an exact
-    tangent's products included) each takes, with the monodromy products by directional
-    differences and by the exact tangent of the step, side by side."""
+    median wall times, the integrations over one forcing period (flows) and the exact tangent's
+    products each takes, with the monodromy products by each of :data:`SHOOTING_METHODS`, side
+    by side."""
     from rotorstudy.solver import run_operating_point
     from rotorstudy.orbits import ShootingOptions, floquet_multipliers, periodic_orbit
-    from rotorstudy.solver.engine_orbits import engine_flow, engine_flow_jvp, engine_scale
+    from rotorstudy.solver.engine_orbits import EngineOrbits, engine_flow, engine_flow_jvp, engine_scale
 
     case = case_from_dict(dict(BASE, supports=dict(variant="linear", springs=GROUP2),
                                rub=dict(enabled=True, k_c=1e9)))
     s = build_system(case, rpm)
     _, state = run_operating_point(s)
     flow, steps = engine_flow(s, state.angles)
-    tangent = engine_flow_jvp(s, state.angles)
+    orbits = EngineOrbits(case, state.angles)
+    kinds = {"differences": (flow, None, "differences"), "tangent carried": (flow, engine_flow_jvp(s, state.angles), "tangent"),
+             "tangent replayed": (lambda x: orbits.flow(x, rpm), lambda x, V: orbits.tangent(x, V, rpm), "tangent")}
     x0 = np.concatenate([state.q, state.v])
     scale = engine_scale(s, x0)
     res = dict(rpm=rpm, state_size=2 * s.n, steps_per_flow=steps)
-    for how in ("differences", "tangent"):
-        opts = ShootingOptions(tol=1e-8, multipliers=6, monodromy=how)
+    for how in SHOOTING_METHODS:
+        fl, tangent, monodromy = kinds[how]
+        opts = ShootingOptions(tol=1e-8, multipliers=6, monodromy=monodromy)
         out = {}
 
         def solve():
-            out["orbit"] = periodic_orbit(flow, x0, scale, opts, tangent)
+            out["orbit"] = periodic_orbit(fl, x0, scale, opts, tangent)
 
         def multipliers():
-            out["mu"] = floquet_multipliers(flow, out["orbit"].x, scale, opts, tangent)
+            out["mu"] = floquet_multipliers(fl, out["orbit"].x, scale, opts, tangent)
 
         t_orbit, _ = median_time(solve, repeat)
         t_mu, _ = median_time(multipliers, repeat)
-        calls = {"n": 0}
+        calls = {"flows": 0, "products": 0}
 
         def counted(x):
-            calls["n"] += 1
-            return flow(x)
+            calls["flows"] += 1
+            return fl(x)
 
         def counted_tangent(x, V):
-            calls["n"] += 1
+            calls["products"] += 1
             return tangent(x, V)
 
-        floquet_multipliers(counted, out["orbit"].x, scale, opts, counted_tangent)
+        floquet_multipliers(counted, out["orbit"].x, scale, opts, counted_tangent if tangent else None)
         res[how] = dict(orbit_wall_s=t_orbit, orbit_flow_evaluations=out["orbit"].flow_evaluations,
+                        orbit_tangent_products=out["orbit"].tangent_products,
                         orbit_newton=out["orbit"].newton_iterations, orbit_residual=out["orbit"].residual,
-                        multipliers_wall_s=t_mu, multipliers_flow_evaluations=calls["n"],
+                        multipliers_wall_s=t_mu, multipliers_flow_evaluations=calls["flows"],
+                        multipliers_tangent_products=calls["products"],
                         largest_multiplier=float(np.abs(out["mu"][0])))
     return res
 
@@ -350,13 +361,14 @@ def main():
     print(f"{'s per sweep chunk, reduced model':<44} {wall_r:>14.2f}")
     print(f"{'  the same per step (set-up, analysis incl.)':<44} {1e6 * wall_r / steps_r:>14.2f}")
     sh = res["shooting"]
-    for how in ("differences", "tangent"):
+    for how in SHOOTING_METHODS:
         h = sh[how]
-        print(f"{'shooting by ' + how + ': orbit (s), flows':<44} {h['orbit_wall_s']:>14.3f} "
-              f"{h['orbit_flow_evaluations']:>8d}   ({sh['state_size']} states, {sh['steps_per_flow']} steps per flow, "
-              "linear supports + rub)")
-        print(f"{'  six Floquet multipliers (s), flows':<44} {h['multipliers_wall_s']:>14.3f} "
-              f"{h['multipliers_flow_evaluations']:>8d}   (|mu|max {h['largest_multiplier']:.6f})")
+        print(f"{'shooting, ' + how + ': orbit (s), flows+products':<44} {h['orbit_wall_s']:>14.3f} "
+              f"{h['orbit_flow_evaluations']:>4d}+{h['orbit_tangent_products']:<4d} ({sh['state_size']} states, "
+              f"{sh['steps_per_flow']} steps per flow, linear supports + rub)")
+        print(f"{'  six Floquet multipliers (s), flows+products':<44} {h['multipliers_wall_s']:>14.3f} "
+              f"{h['multipliers_flow_evaluations']:>4d}+{h['multipliers_tangent_products']:<4d} "
+              f"(|mu|max {h['largest_multiplier']:.6f})")
     b = res["solve_ivp_baseline"]
     print(f"{'solve_ivp RK45 wall (s), 2 revs at 10800':<44} {b['rk45_wall_s']:>14.3f}")
     print(f"{'Radau reference wall (s), same window':<44} {b['reference_wall_s']:>14.3f}")

@@ -172,9 +172,19 @@ sfd:
     d: {key: radius, values: [0.040, 0.045, 0.050], fixed: {clearance: 1.0e-4, mu: 1.14e-2, length: 0.020}}
 
 # Periodic orbits by shooting along speed: `snakemake -j2 branches` (not in the default target).
-# Shooting converges on the linear-support cases; on the nonlinear supports with 1 um clearance
-# the full state is not periodic (README, "Periodic orbits"), so those studies are not listed.
+# On the nonlinear supports with 1 um clearance the study's step (256 per revolution) leaves the
+# outer rings' contacts unresolved and the full state is not periodic at it; at 4096 steps per
+# revolution the rings' motion has converged and where the settled state's largest Lyapunov
+# exponent is not positive the orbit is found (README, "Periodic orbits"): those studies are shot
+# at that step (assumed, from benchmarks/ring_rattling.py), on a coarser grid (a speed there costs
+# about a minute). Where the exponent is positive the branch says so per speed. extra_rpm: the
+# speeds where the paper names a bifurcation (config/paper_regimes.yaml, in reference-spool rpm;
+# Fig 11a's 27300 rpm of rotor2 is 40950), so that each is measured where it is named.
 orbits:
-  studies: [linrub_kc_high, linrub_kc_low]
+  studies:
+    linrub_kc_high: {}
+    linrub_kc_low: {}
+    norub_g1_c1um: {steps_per_revolution: 4096, rpm_step: 1800.0, extra_rpm: [14400.0, 40950.0]}
+    nlrub_r15_c1um: {steps_per_revolution: 4096, rpm_step: 1800.0, extra_rpm: [21000.0]}
   rpm_step: 600.0
   locate_tol_rpm: 10.0

@@ -321,8 +321,15 @@ CONFIG_CASES = [
     (lambda c: c["studies"]["norub_g1_c10um"].__setitem__("figures", {"fig10a": {"node": 5, "spool": "rotor1"}}),
      r"figure fig10a|fig10a: drawn by two studies"),
     (lambda c: c.pop("engine"), r"'engine' is a required property"),
-    (_edit(("orbits", "studies"), ["norub_g9"]), r"orbits\.studies\[0\]: unknown study 'norub_g9'"),
+    (_edit(("orbits", "studies", "norub_g9"), {}), r"orbits\.studies\.norub_g9: unknown study 'norub_g9'"),
     (_edit(("orbits", "rpm_step"), 200.0), r"orbits\.rpm_step: 200.0 is not a whole multiple"),
+    (_edit(("orbits", "studies", "norub_g1_c1um", "rpm_step"), 200.0),
+     r"orbits\.studies\.norub_g1_c1um\.rpm_step: 200.0 is not a whole multiple"),
+    (_edit(("orbits", "studies", "norub_g1_c1um", "steps_per_revolution"), 3),
+     r"orbits\.studies\.norub_g1_c1um\.steps_per_revolution: value 3 is out of range; allowed: >= 16"),
+    (_edit(("orbits", "studies", "norub_g1_c1um", "step"), 3), r"orbits\.studies\.norub_g1_c1um: .*'step'"),
+    (_edit(("orbits", "studies", "norub_g1_c1um", "extra_rpm"), [14400.0, 14410.0]),
+     r"orbits\.studies\.norub_g1_c1um\.extra_rpm\[1\]: 14410.0 is not a speed of the study's sweep"),
 ]
 
 

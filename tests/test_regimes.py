@@ -126,7 +126,7 @@ def test_paper_routes_beside_the_located_bifurcations():
               dict(rpm=30000, route="period-doubling")]
     rows = route_rows("fig15a", "s", routes, changes, speed_factor=2 / 3, branch_range=(4200.0, 28200.0))
     pd, inverse, ns, explosive, outside = rows
-    assert pd["ours_rpm"] == pytest.approx(24650 * 2 / 3) and pd["verdict"] == "same type"
+    assert pd["ours_rpm"] == pytest.approx(24650 * 2 / 3) and pd["verdict"] == "same type, within 10 %"
     assert pd["ours_sense"] == "loses stability with speed" and pd["difference_rpm"] == pytest.approx(24650 * 2 / 3 - 16000)
     assert inverse["ours_rpm"] == pytest.approx(25300 * 2 / 3) and inverse["ours_sense"] == "regains stability with speed"
     assert ns["ours_type"] == "Neimark-Sacker" and ns["ours_rpm"] == pytest.approx(36100 * 2 / 3)
@@ -134,3 +134,19 @@ def test_paper_routes_beside_the_located_bifurcations():
     assert outside["verdict"].startswith("outside")
     assert route_rows("f", "s", routes[:1], [], 1.0, (0.0, 1e5))[0]["verdict"].startswith("no stability change")
     assert route_rows("f", "s", routes[:1], None, 1.0, None)[0]["verdict"] == "no periodic branch computed for this study"
+    # within 10 % of the paper's speed; the branch's nearest speed and what is there beside it
+    points = [dict(rpm=15000.0, state="stable periodic orbit (|mu|max 0.8)"),
+              dict(rpm=16800.0, state="chaotic: no periodic orbit attracts (Lyapunov exponent 200 +- 40 1/s)")]
+    row = route_rows("f", "s", [dict(rpm=24000, route="period-doubling")], changes[:1], 1.0, (0.0, 1e5), points)[0]
+    assert row["verdict"] == "same type, within 10 %" and row["nearest_rpm"] == 16800.0
+    row = route_rows("f", "s", [dict(rpm=20000, route="period-doubling")], changes[:1], 1.0, (0.0, 1e5), points)[0]
+    assert row["verdict"].startswith("same type, more than 10 % away; no periodic orbit attracts at the branch's nearest")
+    assert row["difference_rpm"] == pytest.approx(4650.0)
+    row = route_rows("f", "s", [dict(rpm=16000, route="Neimark-Sacker")], [], 1.0, (0.0, 1e5), points)[0]
+    assert row["nearest_rpm"] == 16800.0 and row["nearest_state"].startswith("chaotic")
+    assert row["verdict"] == "no stability change on the branch; no periodic orbit attracts at the branch's nearest speed (chaotic)"
+    row = route_rows("f", "s", [dict(rpm=15500, route="Neimark-Sacker")], changes, 1.0, (0.0, 1e5), points)[0]
+    assert row["verdict"] == "same type, more than 10 % away; the orbit is stable at the branch's nearest speed"
+    assert row["ours_type"] == "Neimark-Sacker" and row["nearest_rpm"] == 15000.0
+    row = route_rows("f", "s", [dict(rpm=15500, route="fold")], changes, 1.0, (0.0, 1e5), points)[0]
+    assert row["verdict"] == "no change of this type; the orbit is stable at the branch's nearest speed"

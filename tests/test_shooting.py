@@ -433,3 +433,127 @@ def test_the_periodic_branch_study_can_follow_the_branch_by_arclength():
     assert ds.attrs["folds_rpm"] == "" and "arclength continuation" in ds.attrs["method"]
     natural, _ = periodic_branch(doc, [24300.0, float(rpm[1])], "nat", locate_tol=50.0, k=4)
     assert natural["multiplier_modulus"].values[1, 0] == pytest.approx(ds["multiplier_modulus"].values[1, 0], rel=1e-3)
+
+
+def test_shooting_gives_up_on_a_map_without_a_fixed_point_when_it_stalls():
+    """``x -> x + 1 + 0.5 sin x`` moves every point (no fixed point): without ``stall_updates``
+    Newton takes all its updates; with 2 it stops at the first 2 updates that did not halve the
+    residual, not converged, and on a map with a
+    fixed point the stall rule changes nothing (quadratic convergence halves every update)."""
+    def no_fixed_point(x):
+        return x + 1.0 + 0.5 * np.sin(x)
+
+    full = periodic_orbit(no_fixed_point, np.array([0.3]), np.ones(1), ShootingOptions(max_newton=12))
+    stalled = periodic_orbit(no_fixed_point, np.array([0.3]), np.ones(1), ShootingOptions(max_newton=12, stall_updates=2))
+    assert not full.converged and full.newton_iterations == 12
+    h, n = stalled.history, stalled.newton_iterations
+    assert not stalled.converged and n < 12 and stalled.flow_evaluations < full.flow_evaluations
+    assert h[n] > 0.5 * h[n - 2] and all(h[k] <= 0.5 * h[k - 2] for k in range(2, n))  # the first stall ends it
+
+    def contraction(x):
+        return 0.5 * np.cos(x)
+
+    a = periodic_orbit(contraction, np.array([2.0]), np.ones(1), ShootingOptions(tol=1e-12))
+    b = periodic_orbit(contraction, np.array([2.0]), np.ones(1), ShootingOptions(tol=1e-12, stall_updates=1))
+    assert a.converged and b.converged and a.newton_iterations == b.newton_iterations
+    assert abs(b.x[0] - 0.5 * np.cos(b.x[0])) < 1e-12
+    with pytest.raises(ValueError, match="ShootingOptions.stall_updates"):
+        ShootingOptions(stall_updates=0)
+
+
+def test_natural_continuation_restarts_where_the_problem_has_a_start_of_its_own():
+    """A map with a fixed point at every parameter but in a band, where the problem says none
+    attracts: it is asked at every parameter; the points in the band keep its note and nothing
+    is shot there; after the band the branch is lost and the problem's own start is shot
+    (``restarted``); elsewhere shooting from the branch is enough."""
+    band = (0.4, 0.6)
+    asked = []
+
+    def flow_at(x, p):  # fixed point x* = 3 p, a contraction; none in the band
+        if band[0] <= p <= band[1]:
+            return x + 1.0 + 0.5 * np.sin(x)
+        return 3.0 * p + 0.3 * (x - 3.0 * p)
+
+    def restart_at(p):
+        asked.append(p)
+        if band[0] <= p <= band[1]:
+            return None, "no periodic orbit attracts: chaotic (test)"
+        return np.array([3.0 * p + 0.01]), "settled (test)"
+
+    problem = OrbitProblem(flow_at, lambda x, p: np.ones(1), restart_at=restart_at)
+    options = ContinuationOptions(shooting=ShootingOptions(tol=1e-12, multipliers=1, stall_updates=2), locate=False)
+    branch = continuation(problem, np.array([0.0]), [0.1, 0.3, 0.5, 0.7, 0.9], options)
+    pts = branch.points
+    assert [pt.converged for pt in pts] == [True, True, False, True, True]
+    assert [pt.restarted for pt in pts] == [False, False, False, True, False]
+    assert pts[2].note.startswith("no periodic orbit attracts") and pts[2].flow_evaluations == 0
+    assert asked == [0.1, 0.3, 0.5, 0.7, 0.9]
+    assert pts[3].x[0] == pytest.approx(2.1, abs=1e-11) and pts[3].note == "settled (test)"
+    assert pts[4].x[0] == pytest.approx(2.7, abs=1e-11)
+
+
+def test_on_the_nonlinear_supports_the_orbit_needs_the_step_that_resolves_the_rings():
+    """Fig 10a's case (Group 1 supports, 1 um clearance, no rub; reduced model) at 9000 rpm: at
+    the study's step (256 per revolution, 267 at this speed by the case's largest step) the settled state's largest Lyapunov exponent is positive
+    beyond 3 standard errors (the rolling elements' contacts unresolved), so the engine problem
+    refuses a start there and says why; at 4096 it is zero within its error and the periodic
+    orbit is found from the settled state, stable (benchmarks/ring_rattling.py: the rings' motion
+    has converged under refinement)."""
+    from conftest import ENGINE
+
+    from rotorstudy.orbits import shoot
+    from rotorstudy.solver import case_from_dict
+    from rotorstudy.solver.engine_orbits import EngineOrbits
+
+    springs = {f"cage{i}": {"kx": k, "ky": k} for i, k in zip(range(1, 7), [1e8, 2.5e7, 2.5e7, 2.5e7, 1e8, 2.5e7])}
+    doc = dict(engine=str(ENGINE), speed_ratio=1.5, bearing_clearance=1e-6,
+               supports=dict(variant="nonlinear", springs=springs, sfds=["sfd2", "sfd3", "sfd4", "sfd6"]),
+               unbalance=[dict(node=5, value=1e-5), dict(node=14, value=2e-5)], record_nodes=[5, 14],
+               reduction=dict(max_frequency=10000.0))
+    coarse = EngineOrbits(case_from_dict(doc, "coarse"), np.zeros(2))
+    x, note = coarse.restart(9000.0)
+    steps = coarse.system(9000.0).steps_per_revolution  # 256, or more where the case's max_time_step asks
+    assert x is None and note.startswith("no periodic orbit attracts: chaotic") and f"at {steps} steps" in note
+    fine_doc = dict(doc, integration=dict(steps_per_revolution=4096))
+    fine = EngineOrbits(case_from_dict(fine_doc, "fine"), np.zeros(2))
+    x, note = fine.restart(9000.0)
+    assert x is not None and "at 4096 steps" in note
+    state, verdict, lyap = fine.settled(9000.0)
+    assert verdict == "settled" and not lyap.positive()
+    assert int(round(state.t / fine.system(9000.0).dt)) % (30 * 4096) == 0  # whole forcing periods: the section
+    orbit, mu = shoot(fine.problem(), 9000.0, x, ShootingOptions(multipliers=2, stall_updates=3))
+    assert orbit.converged and orbit.newton_iterations <= 4 and stability(mu) == "stable"
+
+
+def test_the_orbit_state_table_says_what_the_whole_state_is():
+    """Per speed of a branch: a converged orbit is periodic; a speed the problem called chaotic
+    is 'periodic at the observed nodes, chaotic in the full state' where the sweep labels every
+    node period-n there, and chaotic where it does not; a failed solve with an exponent not
+    positive is unknown. The sweep's labels are read at the branch's speeds, its first branch."""
+    import xarray as xr
+
+    from rotorstudy.analysis.regimes import REGIMES
+    from rotorstudy.study.branches import orbit_state_rows
+
+    rpm = np.array([9000.0, 10800.0, 12600.0, 14400.0])
+    branch = xr.Dataset(coords={"rpm": rpm, "multiplier": np.arange(2)})
+    branch["state"] = ("rpm", np.array(["stable periodic orbit", "chaotic: no periodic orbit attracts",
+                                        "chaotic: no periodic orbit attracts", "shooting did not converge"]))
+    branch["multiplier_modulus"] = (("rpm", "multiplier"), np.array([[0.78, 0.1], [np.nan] * 2, [np.nan] * 2,
+                                                                      [np.nan] * 2]))
+    branch["lyapunov_exponent"] = ("rpm", np.array([-7.0, 130.0, 210.0, 20.0]))
+    branch["lyapunov_standard_error"] = ("rpm", np.array([9.0, 30.0, 40.0, 15.0]))
+    branch["settled_verdict"] = ("rpm", np.array(["settled", "steady_irregular", "steady_irregular", "settled"]))
+    branch["note"] = ("rpm", np.array(["", "no periodic orbit attracts: chaotic (...)", "no periodic orbit attracts", ""]))
+    sweep_rpm = 9000.0 + 900.0 * np.arange(7)
+    codes = np.full((1, len(sweep_rpm), 2), REGIMES.index("period-1"))
+    codes[0, 4, 1] = REGIMES.index("chaotic")  # 12600 rpm, node 14
+    sweep = xr.Dataset(coords={"branch": ["up"], "rpm": sweep_rpm, "node": [5, 14]})
+    sweep["regime_code"] = (("branch", "rpm", "node"), codes)
+    rows = orbit_state_rows(branch, sweep)
+    assert [r["full_state"] for r in rows] == [
+        "periodic", "periodic at the observed nodes, chaotic in the full state", "chaotic",
+        "unknown: shooting did not converge and the exponent is not positive beyond its error"]
+    assert rows[0]["largest_multiplier"] == 0.78 and np.isnan(rows[1]["largest_multiplier"])
+    assert rows[2]["sweep_regimes"] == "node 5: period-1; node 14: chaotic" and rows[1]["lyapunov_per_s"] == 130.0
+    assert orbit_state_rows(branch, None)[1]["full_state"] == "chaotic"  # no sweep: nothing said of the nodes

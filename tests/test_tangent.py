@@ -176,3 +176,56 @@ def test_shooting_by_the_tangent_finds_the_orbit_and_multipliers_of_the_differen
     assert o_fd.converged and o_t.converged
     assert np.abs(o_t.x - o_fd.x).max() <= 1e-6 * np.abs(o_fd.x).max()
     np.testing.assert_allclose(np.abs(mu_t), np.abs(mu_fd), rtol=1e-4)
+
+
+@pytest.mark.parametrize("reduced", [False, True], ids=["full", "reduced"])
+def test_the_tangent_replayed_along_a_kept_run_is_the_tangent_carried_with_it(reduced):
+    """The nonlinear supports with the rub: vectors replayed along a run that kept its link
+    trajectory (``advance(keep_links=True)``, ``replay_tangent``) are the vectors carried along
+    that run, to rounding, the first time (which linearises every step) and again from the kept
+    linearisations; the run itself is unchanged by keeping its trajectory."""
+    from rotorstudy.solver.simulate import replay_tangent
+
+    system = _system("nonlinear", True, 21000.0, reduced)
+    state = start_state(system)
+    advance(system, state, 2000)
+    n = system.n
+    dx = _vectors(n, k=3, seed=2)
+    carried = _compiled(system, state, dx, 300)
+    plain, kept = state.copy(), state.copy()
+    advance(system, plain, 300, newton_tol=1e-13)
+    run = advance(system, kept, 300, newton_tol=1e-13, keep_links=True)
+    assert np.array_equal(plain.q, kept.q) and run.links.rows.shape == (300, 3 * system.step_arrays["dof_a"].shape[0])
+    for attempt in range(2):
+        dq, dv, da = dx[:, :n].copy(), dx[:, n:2 * n].copy(), dx[:, 2 * n:].copy()
+        replay_tangent(system, run.links, (dq, dv, da))
+        got = np.hstack([dq, dv, da])
+        assert np.abs(got - carried).max() <= 1e-12 * np.abs(carried).max(), attempt
+        assert run.links.tape is not None and bool(run.links.tape.filled[0])
+
+
+def test_the_engine_problem_replays_its_tangent_along_its_last_flow():
+    """The engine problem's tangent at the point of its last flow (the products of one Newton
+    update) equals the flow's tangent carried along a fresh run (engine_flow_jvp), and at
+    another point it runs that point's flow first (reduced model, nonlinear supports); a point
+    whose run diverges flows to NaN."""
+    from rotorstudy.solver.engine_orbits import EngineOrbits
+
+    system = _system("nonlinear", False, 9000.0, reduced=True, steps=64)
+    state = start_state(system)
+    advance(system, state, 30 * 64)
+    angles = state.angles.copy()
+    orbits = EngineOrbits(system.case, angles)
+    x = np.concatenate([state.q, state.v])
+    V = _vectors(system.n, k=2, seed=3)[:, :2 * system.n]
+    phi_ref, jv_ref = engine_flow_jvp(orbits.system(9000.0), angles)(x, V)
+    phi = orbits.flow(x, 9000.0)
+    np.testing.assert_allclose(phi, phi_ref, rtol=0, atol=1e-14 * np.abs(phi_ref).max())
+    for point in (x, phi):  # the last flow's point, then another
+        want = engine_flow_jvp(orbits.system(9000.0), angles)(point, V)
+        got = orbits.tangent(point, V, 9000.0)
+        assert np.abs(got[1] - want[1]).max() <= 1e-10 * np.abs(want[1]).max()
+        assert np.abs(got[0] - want[0]).max() <= 1e-14 * np.abs(want[0]).max()
+    # a trial point outside the physics (every displacement 1e4 times the settled one: the SFD
+    # rings through their clearance) gives NaN, which shooting takes as a worse residual
+    assert np.isnan(orbits.flow(1e4 * x, 9000.0)).all()

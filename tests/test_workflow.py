@@ -336,10 +336,11 @@ def test_example_engine_and_study(tmp_path):
     assert float(ds["rpm"].values[-1]) == 12000.0
 
 
-def test_periodic_branches_target(tiny_run):
+def test_periodic_branches_target(tiny_run, tmp_path):
     """`snakemake -j2 branches` (not part of the default target) shoots the periodic orbits of
-    the `orbits` studies from the gathered sweeps: a branch dataset, a bifurcation table and a
-    figure, and no sweep is recomputed; the paper's named routes beside the branch's changes."""
+    the `orbits` studies from the gathered sweeps: a branch dataset, a bifurcation table, the
+    per-speed states and a figure, and no sweep is recomputed; the paper's named routes beside the
+    branch's changes; a change of the figures' code redraws them alone."""
     import csv
 
     proc = tiny(tiny_run, "-j2", "branches")
@@ -351,6 +352,9 @@ def test_periodic_branches_target(tiny_run):
     assert ds["converged"].values.tolist() == [1, 1, 1]
     assert ds["multiplier_modulus"].attrs["units"] == "1"
     assert "orbits converged" in (res / "tables" / "bifurcations_linrub.csv").read_text()
+    states = list(csv.DictReader(l for l in open(res / "tables" / "orbit_states_linrub.csv") if not l.startswith("#")))
+    assert [r["state"] for r in states] == ["stable periodic orbit"] * 3 and all(r["full_state"] == "periodic" for r in states)
+    assert all(r["sweep_regimes"].startswith("node ") for r in states)
     assert (res / "figures" / "orbits_linrub.png").stat().st_size > 0
     assert (res / "figures" / "fig14a_orbits.png").stat().st_size > 0  # the branch over the bifurcation figure
     # the paper's named routes beside the branch: fig14a's Neimark-Sacker at 27600 rpm lies above
@@ -360,6 +364,17 @@ def test_periodic_branches_target(tiny_run):
     assert by_fig[("fig14a", "Neimark-Sacker")]["verdict"] == "outside the speeds where the branch converged"
     assert by_fig[("fig10a", "period-doubling")]["verdict"] == "no periodic branch computed for this study"
     assert {r["figure"] for r in routes} == {"fig10a", "fig11a", "fig14a", "fig16a"}
+    # an edit of plots.py redraws the branch figures and shoots nothing again
+    import re
+    import shutil
+
+    copy = tmp_path / "project"
+    shutil.copytree(tiny_run.parent, copy, symlinks=True)
+    plots = copy / "src" / "rotorstudy" / "plots.py"
+    plots.write_text(plots.read_text() + "\n# edited\n")
+    proc = tiny(copy / "run", "-n", "branches")
+    planned = set(re.findall(r"^rule (\w+):", proc.stdout + proc.stderr, re.M))
+    assert {"branch_figure", "orbits_over_bifurcation"} <= planned and "periodic_branch" not in planned, planned
 
 
 def test_the_dag_builds_without_numba(tmp_path):

@@ -217,7 +217,8 @@ def _cmd_orbit(args) -> int:
 
     from .solver import CaseError, build_system, load_case, run_operating_point
     from .orbits import ShootingOptions, floquet_multipliers, periodic_orbit, stability
-    from .solver.engine_orbits import engine_flow, engine_scale
+    from .solver.engine_orbits import EngineOrbits, engine_scale, forcing_period_steps
+    from .solver.lyapunov import largest_lyapunov_exponent
 
     case = load_case(args.case)
     system = build_system(case, args.speed)
@@ -225,23 +226,37 @@ def _cmd_orbit(args) -> int:
     print(f"{system.describe()}: time integration {record.settling.describe()} after "
           f"{record.settling.transient_revolutions:g} revolutions")
     try:
-        flow, steps = engine_flow(system, state.angles)
+        steps = forcing_period_steps(system)
     except ValueError as exc:
         raise CaseError(str(exc)) from exc
+    orbits = EngineOrbits(case, state.angles, built=[system])
+
+    def flow(x):
+        return orbits.flow(x, args.speed)
+
+    def tangent(x, V):
+        return orbits.tangent(x, V, args.speed)
+
     x0 = np.concatenate([state.q, state.v])
     scale = engine_scale(system, x0)
-    options = ShootingOptions(tol=args.tol, multipliers=args.k)
-    orbit = periodic_orbit(flow, x0, scale, options)
+    options = ShootingOptions(tol=args.tol, multipliers=args.k, stall_updates=3)
+    orbit = periodic_orbit(flow, x0, scale, options, tangent)
     rec = system.assembly.dofs.indices(record.dofs)
     ptp = float(np.ptp(record.q, axis=0).max())
     print(f"shooting over the forcing period ({steps} steps): {'converged' if orbit.converged else 'NOT converged'}, "
           f"residual {orbit.residual:.2g} after {orbit.newton_iterations} Newton updates, "
-          f"{orbit.flow_evaluations} integrations; orbit - integration at the recorded nodes: "
-          f"{np.abs(orbit.x[rec] - x0[rec]).max() / ptp:.2g} of the peak-to-peak")
-    mu = floquet_multipliers(flow, orbit.x, scale, options)
+          f"{orbit.flow_evaluations} integrations and {orbit.tangent_products} tangent products; orbit - "
+          f"integration at the recorded nodes: {np.abs(orbit.x[rec] - x0[rec]).max() / ptp:.2g} of the peak-to-peak")
+    if not orbit.converged:
+        lyap = largest_lyapunov_exponent(system, state.copy(), revolutions=64, windows=8)
+        print(f"largest Lyapunov exponent of the settled state: {lyap.exponent:.3g} +- {lyap.standard_error:.2g} 1/s at "
+              f"{system.steps_per_revolution} steps per revolution: "
+              + ("positive, chaotic: no periodic orbit attracts" if lyap.positive() else "not positive beyond 3 errors"))
+        return 1
+    mu = floquet_multipliers(flow, orbit.x, scale, options, tangent)
     print(f"Floquet multipliers (largest {args.k}): " + ", ".join(f"{m:.4g}" for m in mu))
     print(f"|mu|max = {np.abs(mu).max():.4g}: {stability(mu)}")
-    return 0 if orbit.converged else 1
+    return 0
 
 
 def _cmd_branch(args) -> int:
@@ -249,7 +264,7 @@ def _cmd_branch(args) -> int:
 
     from .io import write_netcdf
     from .solver.case import load_case
-    from .study.branches import periodic_branch, write_bifurcation_table
+    from .study.branches import periodic_branch, write_bifurcation_table, write_orbit_state_table
     from .yamlio import load_yaml
 
     check_output(args.output, [args.case], ".nc")
@@ -264,10 +279,12 @@ def _cmd_branch(args) -> int:
     write_netcdf(ds, args.output)
     table = Path(args.output).with_name(Path(args.output).stem + "_bifurcations.csv")
     write_bifurcation_table(table, rows, ds, case.name, args.locate_tol)
+    states = Path(args.output).with_name(Path(args.output).stem + "_states.csv")
+    write_orbit_state_table(states, ds, None, case.name)
     for r in rows:
         print(f"{r['type']} at {r['rpm']:.0f} rpm (between {r['rpm_low']:.0f} and {r['rpm_high']:.0f}; "
               f"|mu|max {r['largest_multiplier_low']:.3f} -> {r['largest_multiplier_high']:.3f})")
-    print(f"{int(ds['converged'].sum())} of {n} orbits converged; wrote {args.output} and {table}")
+    print(f"{int(ds['converged'].sum())} of {n} orbits converged; wrote {args.output}, {table} and {states}")
     return 0
 
 

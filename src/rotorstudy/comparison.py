@@ -174,11 +174,14 @@ def parameter_map_rows(datasets: list, values: list, variants: list, node: int, 
 ROUTE_CROSSINGS = {"period-doubling": "period-doubling", "inverse period-doubling": "period-doubling",
                    "Neimark-Sacker": "Neimark-Sacker", "fold": "fold", "explosive": None, "inverse": None}
 ROUTE_FIELDS = ["figure", "study", "paper_rpm", "paper_route", "ours_rpm", "ours_type", "ours_sense",
-                "difference_rpm", "verdict"]
+                "difference_rpm", "verdict", "nearest_rpm", "nearest_state"]
+
+#: a located change within this share of the paper's speed counts as the paper's route found
+ROUTE_SPEED_SHARE = 0.10
 
 
 def route_rows(figure: str, study: str, routes: list, changes: list | None, speed_factor: float,
-               branch_range: tuple | None) -> list:
+               branch_range: tuple | None, points: list | None = None) -> list:
     """The paper's named routes of one figure beside the stability changes of its study's
     periodic branch (:func:`rotorstudy.study.periodic_branch`).
 
@@ -193,34 +196,66 @@ def route_rows(figure: str, study: str, routes: list, changes: list | None, spee
         The figure's rotor speed per reference-spool rpm.
     branch_range : (float, float) or None
         Own-rotor speeds of the branch's first and last converged orbits.
+    points : list of dict, optional
+        The branch's speeds: ``{"rpm": own-rotor speed, "state": what is there}`` (the
+        orbit and its stability, or chaos with its Lyapunov exponent): the one nearest the
+        paper's speed is reported beside each route, which shows a route absent (a stable orbit,
+        or no orbit at all) where no change of its type is located near it.
 
     Returns
     -------
     list of dict
         One row per route (:data:`ROUTE_FIELDS`): the nearest change of the same crossing type
-        (any type if none has it) and a verdict.
+        (any type if none has it), a verdict (``same type, within 10 %`` when it lies within
+        :data:`ROUTE_SPEED_SHARE` of the paper's speed; else, with ``points``, what the branch
+        has at its speed nearest the paper's: a stable or unstable orbit, chaos, or a failed
+        solve) and that speed with its state.
     """
     rows = []
     for r in routes:
         paper_rpm, name = float(r["rpm"]), str(r["route"])
         row = dict(figure=figure, study=study, paper_rpm=paper_rpm, paper_route=name, ours_rpm=float("nan"),
-                   ours_type="", ours_sense="", difference_rpm=float("nan"))
+                   ours_type="", ours_sense="", difference_rpm=float("nan"), nearest_rpm=float("nan"), nearest_state="")
+        near = min(points, key=lambda pt: abs(float(pt["rpm"]) - paper_rpm)) if points else None
+        if near is not None:
+            row.update(nearest_rpm=float(near["rpm"]), nearest_state=str(near["state"]))
         crossing = ROUTE_CROSSINGS.get(name, None)
         if changes is None:
             row["verdict"] = "no periodic branch computed for this study"
-        elif crossing is None:
+            rows.append(row)
+            continue
+        if crossing is None:
             row["verdict"] = "not a local bifurcation of a periodic orbit: nothing for shooting to locate"
-        elif branch_range is None or not branch_range[0] <= paper_rpm <= branch_range[1]:
-            row["verdict"] = "outside the speeds where the branch converged"
-        elif not changes:
-            row["verdict"] = "no stability change on the branch: the orbit stays stable"
-        else:
-            same = [c for c in changes if c["type"] == crossing]
+            rows.append(row)
+            continue
+        same = [c for c in changes if c["type"] == crossing]
+        if changes:
             c = min(same or changes, key=lambda c: abs(float(c["rpm"]) * speed_factor - paper_rpm))
             ours = float(c["rpm"]) * speed_factor
             loses = float(c["largest_multiplier_low"]) < 1.0 < float(c["largest_multiplier_high"])
             row.update(ours_rpm=ours, ours_type=c["type"], difference_rpm=ours - paper_rpm,
                        ours_sense="loses stability with speed" if loses else "regains stability with speed")
-            row["verdict"] = ("same type" if same else "no change of this type; nearest of another type shown")
+            if same and abs(ours - paper_rpm) <= ROUTE_SPEED_SHARE * paper_rpm:
+                row["verdict"] = "same type, within 10 %"
+                rows.append(row)
+                continue
+        if near is not None:  # absent near the paper's speed: what the branch has there instead
+            what = str(near["state"])
+            if what.startswith("chaotic"):
+                there = "no periodic orbit attracts at the branch's nearest speed (chaotic)"
+            elif "periodic orbit" in what:
+                there = f"the orbit is {what.split(' periodic orbit')[0]} at the branch's nearest speed"
+            else:
+                there = f"at the branch's nearest speed: {what.split(' (')[0]}"
+            lead = ("same type, more than 10 % away" if same else
+                    "no change of this type" if changes else "no stability change on the branch")
+            row["verdict"] = f"{lead}; {there}"
+        elif branch_range is None or not branch_range[0] <= paper_rpm <= branch_range[1]:
+            row["verdict"] = "outside the speeds where the branch converged"
+        elif not changes:
+            row["verdict"] = "no stability change on the branch: the orbit stays stable"
+        else:
+            row["verdict"] = ("same type, more than 10 % away" if same
+                              else "no change of this type; nearest of another type shown")
         rows.append(row)
     return rows

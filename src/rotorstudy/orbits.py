@@ -4,10 +4,10 @@ parameter and the stability changes along a branch: the algorithms, apart from a
 A periodic steady state of period ``T`` is a fixed point of the flow map over one period,
 ``Phi_T(x) = x``, with ``x`` the full state at a Poincare section. :func:`periodic_orbit` solves
 ``Phi_T(x) - x = 0`` by Newton's method with the linear systems solved by GMRES, matrix-free: the
-product of the monodromy matrix ``M = dPhi_T/dx`` with a vector is a directional difference of
-two integrations over one period. :func:`floquet_multipliers` gives the eigenvalues of ``M`` of
-largest modulus (ARPACK on the same products): the orbit is stable when all of them lie inside
-the unit circle; a real multiplier through +1 marks a fold, through -1 a period doubling, a
+product of the monodromy matrix ``M = dPhi_T/dx`` with a vector is the problem's exact tangent
+of the flow where it has one, else a directional difference of two integrations over one
+period. :func:`floquet_multipliers` gives the eigenvalues of ``M`` of largest modulus (ARPACK on
+the same products): the orbit is stable when all of them lie inside the unit circle; a real multiplier through +1 marks a fold, through -1 a period doubling, a
 complex pair a Neimark-Sacker bifurcation.
 
 The problem is an :class:`OrbitProblem` (the flow over one period at a parameter, and a scale of
@@ -56,10 +56,15 @@ class ShootingOptions:
         ARPACK's tolerance on them.
     monodromy : str
         How the products with the monodromy matrix are taken: ``differences`` (directional
-        differences of step ``fd_step``; the default: on the engine as fast per product as one
-        flow) or ``tangent`` (the problem's exact tangent of the flow where it has one, else
-        differences; on the engine a product costs the flow and its tangent, 1.7-2.4 flows
-        measured, for the same number of products).
+        differences of step ``fd_step``; one flow a product) or ``tangent`` (the problem's exact
+        tangent of the flow where it has one, else differences; the default: exact, where on
+        the engine's nonlinear supports differences do not converge; the products at one base
+        point replay the tangent along the flow already run, 0.8-1.0 times as fast as
+        differences there, ``make benchmark``).
+    stall_updates : int or None
+        Stop early, not converged, when the residual has not halved over this many Newton
+        updates in a row (a map with no fixed point near the start, such as a chaotic flow,
+        would otherwise take every update and its halvings); None: never.
     """
 
     tol: float = 1e-8
@@ -69,7 +74,8 @@ class ShootingOptions:
     max_krylov: int = 80
     multipliers: int = 6
     eig_tol: float = 1e-6
-    monodromy: str = "differences"
+    monodromy: str = "tangent"
+    stall_updates: int | None = None
 
     def __post_init__(self):
         if self.monodromy not in MONODROMY_PRODUCTS:
@@ -78,6 +84,8 @@ class ShootingOptions:
             _positive("ShootingOptions", name, getattr(self, name))
         for name in ("max_newton", "max_krylov", "multipliers"):
             _positive("ShootingOptions", name, getattr(self, name), integer=True)
+        if self.stall_updates is not None:
+            _positive("ShootingOptions", "stall_updates", self.stall_updates, integer=True)
 
 
 CONTINUATION_METHODS = ("natural", "arclength")
@@ -128,12 +136,18 @@ class OrbitProblem:
     ``flow_at(x, p)``: the state one period after ``x`` at parameter ``p``; ``scale_at(x, p)``:
     typical magnitudes of the state's components near ``x`` (the residuals and steps are
     measured in these units); ``tangent_at(x, V, p)``, if the flow has an exact derivative:
-    ``(Phi(x), V dPhi/dx^T)`` for the rows of ``V``.
+    ``(Phi(x), V dPhi/dx^T)`` for the rows of ``V``; ``restart_at(p)``, if the problem can
+    start a search of its own at ``p`` (for instance from a settled time integration):
+    ``(x, note)``, with ``x`` a start for shooting or None where the problem knows that no
+    periodic orbit attracts (``note`` says why; natural continuation asks it at every parameter
+    and records it). A flow may return NaN for a state it cannot integrate (a trial point
+    outside the physics): shooting then halves its update.
     """
 
     flow_at: Callable
     scale_at: Callable
     tangent_at: Callable | None = None
+    restart_at: Callable | None = None
 
     def flow(self, p: float):
         """The flow map at parameter ``p``."""
@@ -150,7 +164,8 @@ class PeriodicOrbit:
 
     ``x`` the state at the section; ``residual`` ``max |Phi_T(x) - x|`` in
     units of ``scale`` (relative when ``scale`` is the response's size);
-    ``flow_evaluations`` the integrations over one period it took.
+    ``flow_evaluations`` the integrations over one period it took (the directional differences'
+    included), ``tangent_products`` the products by the exact tangent.
     """
 
     x: np.ndarray
@@ -159,17 +174,19 @@ class PeriodicOrbit:
     newton_iterations: int
     flow_evaluations: int
     history: list = field(default_factory=list)
+    tangent_products: int = 0
 
 
 class _Counted:
-    """A flow map in scaled coordinates ``z = x / scale`` that counts its evaluations (an
-    exact tangent's products included), with its tangent if it has one."""
+    """A flow map in scaled coordinates ``z = x / scale`` that counts its evaluations and its
+    exact tangent's products, with its tangent if it has one."""
 
     def __init__(self, flow, scale, tangent=None):
         self.flow = flow
         self.scale = np.asarray(scale, float)
         self.tangent = tangent
         self.calls = 0
+        self.products = 0
 
     def __call__(self, z):
         self.calls += 1
@@ -177,7 +194,7 @@ class _Counted:
 
     def jvp(self, z, v):
         """``dPhi/dz v`` by the exact tangent."""
-        self.calls += 1
+        self.products += 1
         return self.tangent(z * self.scale, (v * self.scale)[None, :])[1][0] / self.scale
 
 
@@ -262,13 +279,16 @@ def periodic_orbit(flow, x0, scale, options: ShootingOptions = ShootingOptions()
     phi_z, res = evaluate(z)
     history = [res]
     it = 0
+    stall = options.stall_updates
     while res > options.tol and it < options.max_newton:
         dz, _ = newton_update(phi, z, phi_z, options.fd_step, options.gmres_rtol, options.max_krylov)
         z, phi_z, res = _damped_update(evaluate, z, dz, res)
         history.append(res)
         it += 1
+        if stall is not None and it >= stall and res > 0.5 * history[-1 - stall]:
+            break
     return PeriodicOrbit(x=z * phi.scale, residual=res, converged=res <= options.tol, newton_iterations=it,
-                         flow_evaluations=phi.calls, history=history)
+                         flow_evaluations=phi.calls, history=history, tangent_products=phi.products)
 
 
 def floquet_multipliers(flow, x, scale, options: ShootingOptions = ShootingOptions(), tangent=None) -> np.ndarray:
@@ -359,7 +379,9 @@ def locate_stability_change(orbit_at, lo, hi, tol, x_lo=None):
 @dataclass
 class BranchPoint:
     """One orbit of a branch: the parameter, the orbit (``None`` where shooting failed), its
-    multipliers of largest modulus and the shooting's residual and cost."""
+    multipliers of largest modulus and the shooting's residual and cost; ``restarted`` whether
+    it was shot from the problem's own start (``restart_at``), not from the branch, and
+    ``note`` what the problem said there."""
 
     parameter: float
     x: np.ndarray | None
@@ -367,18 +389,40 @@ class BranchPoint:
     converged: bool
     residual: float
     flow_evaluations: int
+    restarted: bool = False
+    note: str = ""
+    tangent_products: int = 0
 
 
 def _natural(problem, parameters, x0, options) -> list:
     """Natural-parameter continuation: the orbit at each parameter in turn, each shot from the
     last converged one (``x0`` for the first). A fold, where the branch turns back, is where
-    this stops converging; the arclength method passes it."""
-    out, guess = [], np.asarray(x0, float)
+    this stops converging; the arclength method passes it. A problem with ``restart_at`` is
+    asked at every parameter first: where it answers None (no periodic orbit attracts) the point
+    keeps its note and nothing is shot; else its start is shot where the branch is lost (the orbit
+    before did not converge: the branch's last orbit lies a parameter step or more away) or
+    shooting from the branch fails."""
+    out, guess, lost = [], np.asarray(x0, float), False
+    nan_mu = np.full(options.shooting.multipliers, np.nan + 0j)
     for p in parameters:
-        orbit, mu = shoot(problem, float(p), guess, options.shooting)
-        out.append(BranchPoint(float(p), orbit.x if orbit.converged else None, mu, orbit.converged,
-                               orbit.residual, orbit.flow_evaluations))
-        if orbit.converged:
+        p = float(p)
+        flows, products, orbit, mu, restarted, note, start = 0, 0, None, None, False, "", None
+        if problem.restart_at is not None:
+            start, note = problem.restart_at(p)
+            if start is None:  # the problem says no orbit attracts here: nothing shot
+                out.append(BranchPoint(p, None, nan_mu, False, float("nan"), 0, False, note, 0))
+                lost = True
+                continue
+        if not (lost and start is not None):
+            orbit, mu = shoot(problem, p, guess, options.shooting)
+            flows, products = orbit.flow_evaluations, orbit.tangent_products
+        if (orbit is None or not orbit.converged) and start is not None:
+            orbit, mu = shoot(problem, p, start, options.shooting)
+            flows, products, restarted = flows + orbit.flow_evaluations, products + orbit.tangent_products, True
+        out.append(BranchPoint(p, orbit.x if orbit.converged else None, mu, orbit.converged, orbit.residual,
+                               flows, restarted, note, products))
+        lost = not orbit.converged
+        if not lost:
             guess = orbit.x
     return out
 

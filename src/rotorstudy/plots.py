@@ -233,7 +233,8 @@ def _branch_along_speed(branch, sweep, spool):
 
 def _draw_branch(ax, speed, y, ok, stable, label, colours=("k", "k"), labelled=None):
     """One quantity of a periodic branch along speed: solid between stable orbits, dashed on every
-    segment with an unstable end, the unstable orbits as open markers (``labelled``: the legend
+    segment with an unstable end, the stable orbits as dots and the unstable ones as open markers
+    (an orbit with no converged neighbour shows by its marker alone; ``labelled``: the legend
     entries made already)."""
     labelled = set() if labelled is None else labelled
     for i in range(len(speed) - 1):
@@ -245,10 +246,26 @@ def _draw_branch(ax, speed, y, ok, stable, label, colours=("k", "k"), labelled=N
                 label=None if kind in labelled else f"{label}, {kind}")
         labelled.add(kind)
     unstable = ok & ~stable
+    ax.plot(speed[stable], y[stable], "o", color=colours[0], ms=3.5,
+            label=None if "stable orbit" in labelled else "stable orbit")
     ax.plot(speed[unstable], y[unstable], "o", mfc="white", mec=colours[1], ms=3.5, mew=0.8,
             label=None if "unstable orbit" in labelled else "unstable orbit")
-    labelled.add("unstable orbit")
+    labelled.update({"stable orbit", "unstable orbit"})
     return labelled
+
+
+def _mark_chaotic(ax, branch, per):
+    """The speeds where the branch says no periodic orbit attracts (the settled state's largest
+    Lyapunov exponent positive) as a grey band each a grid step wide; True if there is one."""
+    if "state" not in branch:
+        return False
+    rpm = branch["rpm"].values
+    chaotic = np.array([str(v).startswith("chaotic") for v in branch["state"].values])
+    edges = np.concatenate([[rpm[0] - 50.0], 0.5 * (rpm[1:] + rpm[:-1]), [rpm[-1] + 50.0]])  # halfway to each neighbour
+    for i in np.flatnonzero(chaotic):
+        ax.axvspan(edges[i] * per, edges[i + 1] * per, color="0.85", lw=0, zorder=0,
+                   label="chaotic (Lyapunov exponent > 0): no orbit" if i == np.flatnonzero(chaotic)[0] else None)
+    return bool(chaotic.any())
 
 
 def _mark_bifurcations(ax, bifurcations, per, suffix=""):
@@ -282,13 +299,16 @@ def periodic_branch_figure(branch, sweep, node: int, spool: str, study: str, bif
     axm.plot(b_speed, mod, "o-", ms=2.5, lw=0.8, color="k")
     axm.axhline(1.0, color="0.5", lw=0.8)
     seen = _mark_bifurcations(axm, bifurcations, per)
+    seen |= {"chaotic"} if _mark_chaotic(axm, branch, per) else set()
+    _mark_chaotic(ax, branch, per)
     axm.set_ylabel("largest |Floquet multiplier|")
     axm.set_xlabel(f"{spool} speed (rpm)")
     axm.grid(alpha=0.3)
     if seen:
         axm.legend(fontsize=7)
+    steps = branch.attrs.get("steps_per_revolution")
     ax.set_title(f"{study}: periodic orbits by shooting over the forcing period ({len(bifurcations)} stability "
-                 "changes located)", fontsize=9)
+                 "changes located" + (f"; {steps} steps per revolution" if steps else "") + ")", fontsize=9)
     fig.tight_layout()
     return fig
 
@@ -305,8 +325,10 @@ def orbits_over_bifurcation_figure(sweep, branch, node: int, spool: str, fig_nam
     points = branch["poincare_common"].sel(node=node, direction="y").values * 1e6  # (rpm, sample)
     labelled = set()
     for k in range(points.shape[1]):
-        _draw_branch(ax, speed, points[:, k], ok, stable, "periodic orbit (shooting)", labelled=labelled)
+        _draw_branch(ax, speed, points[:, k], ok, stable, "periodic orbit (shooting)", colours=("tab:purple", "tab:red"),
+                     labelled=labelled)
     _mark_bifurcations(ax, bifurcations, per, " (located)")
+    _mark_chaotic(ax, branch, per)
     ax.legend(fontsize=7, markerscale=3, loc="best", ncol=2)
     ax.set_title(ax.get_title() + f"\nlines: periodic orbits by shooting ({int(ok.sum())} of {len(ok)} converged, "
                  f"{len(bifurcations)} stability changes)", fontsize=9)

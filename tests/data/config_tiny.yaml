@@ -28,7 +28,7 @@ studies:
     group: group2
     case: {supports: {variant: linear, sfds: []}, rub: {enabled: true, k_c: 1.0e9}}
     figures: {fig14a: {node: 5, spool: rotor1}}
-orbits: {studies: [linrub], rpm_step: 3000.0}
+orbits: {studies: {linrub: {}}, rpm_step: 3000.0}
 vc:
   rpm: 3000.0
   group: group1

@@ -6,8 +6,9 @@ import sys
 
 import numpy as np
 
-from rotorstudy.study.config import (ConfigError, all_studies, branches, case_dict, chunk_ids, chunk_speeds, results_directory,
-                              sfd_case_dict, sfd_variants, speed_grid, sweep_settings, validate_config)
+from rotorstudy.study.config import (ConfigError, all_studies, branches, case_dict, chunk_ids, chunk_speeds, orbit_case_dict,
+                              orbit_speeds, orbit_studies, results_directory, sfd_case_dict, sfd_variants, speed_grid,
+                              sweep_settings, validate_config)
 
 from rotorstudy.yamlio import numbers_as_floats
 
@@ -55,15 +56,7 @@ STUDIES = all_studies(config)  # the bifurcation studies and those the parameter
 FIGURES = [fig for spec in config["studies"].values() for fig in spec["figures"]]
 
 
-ORBIT_STUDIES = list((config.get("orbits") or {}).get("studies", []))
-
-
-def orbit_speeds(study):
-    """The study's grid every ``orbits.rpm_step`` rpm (a multiple of the sweep's step)."""
-    grid = speed_grid(config, study)
-    step = float(config["orbits"]["rpm_step"])
-    every = max(1, int(round(step / sweep_settings(config, study)["rpm_step"])))
-    return grid[::every]
+ORBIT_STUDIES = list(orbit_studies(config))
 
 
 def study_figures(study):

@@ -138,9 +138,10 @@ for _map, _spec in (config.get("maps") or {}).items():
             "../scripts/parameter_map.py"
 
 
-# periodic orbits by shooting along speed (config `orbits`): not in the default target, run by
-# `snakemake -j2 branches`; where shooting converges (linear supports) the branch and its
-# bifurcations explain the sweep's period-2 bands
+# periodic orbits by shooting along speed (config `orbits`, each study at its own step and grid):
+# not in the default target, run by `snakemake -j2 branches`; the branch and its bifurcations
+# explain the sweep's period-2 bands, and where no orbit attracts (the settled state's largest
+# Lyapunov exponent positive) the per-speed table says so
 rule periodic_branch:
     input:
         sweep=f"{RES}/sweeps/{{study}}.nc",
@@ -149,20 +150,38 @@ rule periodic_branch:
     output:
         branch=f"{RES}/orbits/{{study}}.nc",
         table=f"{RES}/tables/bifurcations_{{study}}.csv",
-        figure=report(f"{RES}/figures/orbits_{{study}}.png", caption="../report/orbits.rst", category="Periodic orbits"),
+        states=f"{RES}/tables/orbit_states_{{study}}.csv",
     params:
-        case=lambda wc: case_dict(config, STUDIES[wc.study], HERE),
-        rpms=lambda wc: [float(r) for r in orbit_speeds(wc.study)],
+        case=lambda wc: orbit_case_dict(config, wc.study, HERE),
+        rpms=lambda wc: [float(r) for r in orbit_speeds(config, wc.study)],
         locate_tol=lambda wc: float(config["orbits"].get("locate_tol_rpm", 10.0)),
         method=config.get("orbits", {}).get("method", "natural"),
-        node=lambda wc: next(iter(STUDIES[wc.study]["figures"].values()))["node"],
-        spool=lambda wc: next(iter(STUDIES[wc.study]["figures"].values()))["spool"],
     log:
         f"{RES}/logs/periodic_branch/{{study}}.log",
     benchmark:
         f"{RES}/benchmarks/snakemake/periodic_branch/{{study}}.tsv"
     script:
         "../scripts/periodic_branch.py"
+
+
+# a study's periodic branch over its sweep (a figure only: a change of plots.py redraws it)
+rule branch_figure:
+    input:
+        sweep=f"{RES}/sweeps/{{study}}.nc",
+        branch=f"{RES}/orbits/{{study}}.nc",
+        table=f"{RES}/tables/bifurcations_{{study}}.csv",
+        code=code("branch_figure"),
+    output:
+        report(f"{RES}/figures/orbits_{{study}}.png", caption="../report/orbits.rst", category="Periodic orbits"),
+    params:
+        node=lambda wc: next(iter(STUDIES[wc.study]["figures"].values()))["node"],
+        spool=lambda wc: next(iter(STUDIES[wc.study]["figures"].values()))["spool"],
+    log:
+        f"{RES}/logs/branch_figure/{{study}}.log",
+    benchmark:
+        f"{RES}/benchmarks/snakemake/branch_figure/{{study}}.tsv"
+    script:
+        "../scripts/branch_figure.py"
 
 
 # a study's bifurcation figure with its periodic branch drawn over it
@@ -211,6 +230,7 @@ rule routes_vs_paper:
 rule branches:
     input:
         [f"{RES}/{kind}" for study in ORBIT_STUDIES
-         for kind in (f"orbits/{study}.nc", f"tables/bifurcations_{study}.csv", f"figures/orbits_{study}.png")],
+         for kind in (f"orbits/{study}.nc", f"tables/bifurcations_{study}.csv", f"tables/orbit_states_{study}.csv",
+                      f"figures/orbits_{study}.png")],
         f"{RES}/tables/routes_vs_paper.csv",
         [f"{RES}/figures/{fig}_orbits.png" for study in ORBIT_STUDIES for fig in config["studies"][study]["figures"]],

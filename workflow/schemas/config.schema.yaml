@@ -126,7 +126,20 @@ properties:
     additionalProperties: false
     required: [studies, rpm_step]
     properties:
-      studies: {type: array, items: {type: string}, minItems: 1}
+      studies:
+        description: >
+          the studies by name, each with its own options or none: rpm_step (else orbits.rpm_step),
+          steps_per_revolution of the shot flow (else the study's) and extra_rpm, speeds of the
+          sweep's grid added
+        type: object
+        minProperties: 1
+        additionalProperties:
+          type: [object, "null"]
+          additionalProperties: false
+          properties:
+            rpm_step: {$ref: "#/$defs/positive"}
+            steps_per_revolution: {type: integer, minimum: 16, maximum: 65536}
+            extra_rpm: {type: array, items: {$ref: "#/$defs/positive"}}
       rpm_step: {$ref: "#/$defs/positive"}
       locate_tol_rpm: {type: number, exclusiveMinimum: 0, maximum: 10000}
       method: {enum: [natural, arclength]}

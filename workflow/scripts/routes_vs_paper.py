@@ -4,6 +4,7 @@ import xarray as xr
 
 from rotorstudy.comparison import ROUTE_FIELDS, route_rows
 from rotorstudy.io import log_to, read_csv, spool_speed_per_rpm, write_csv
+from rotorstudy.study.branches import branch_points
 from rotorstudy.yamlio import load_yaml
 
 log_to(snakemake.log[0])
@@ -15,7 +16,7 @@ for study, spec in snakemake.params.studies.items():
         routes = (paper.get(fig) or {}).get("routes", [])
         if not routes:
             continue
-        changes = branch_range = None
+        changes = branch_range = points = None
         factor = 1.0
         if study in orbit_studies:
             k = orbit_studies.index(study)
@@ -24,7 +25,8 @@ for study, spec in snakemake.params.studies.items():
             ok = branch["rpm"].values[branch["converged"].values.astype(bool)]
             branch_range = (float(ok.min()) * factor, float(ok.max()) * factor) if len(ok) else None
             changes = read_csv(snakemake.input.tables[k])
-        rows += route_rows(fig, study, routes, changes, factor, branch_range)
+            points = branch_points(branch, factor)
+        rows += route_rows(fig, study, routes, changes, factor, branch_range, points)
 write_csv(snakemake.output[0], rows, ROUTE_FIELDS, [
     "the bifurcations the paper's Section 4 names (config/paper_regimes.yaml, speeds of the figure's rotor, rpm)",
     "beside the stability changes of the study's periodic branch (results/tables/bifurcations_<study>.csv);",

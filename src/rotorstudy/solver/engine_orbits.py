@@ -1,6 +1,7 @@
 """The engine as a periodic-orbit problem (:mod:`rotorstudy.orbits`): its flow map over the
-forcing period from a Poincare section, integrated with the study's generalized-alpha step, and
-a scale for its states."""
+forcing period from a Poincare section, integrated with the study's generalized-alpha step, a
+scale for its states and, at each speed, a start of its own (the settled time integration, with
+its largest Lyapunov exponent: where that is positive no periodic orbit attracts)."""
 from __future__ import annotations
 
 import numpy as np
@@ -79,26 +80,145 @@ def engine_scale(system, x) -> np.ndarray:
     return np.concatenate([np.full(n, d), np.full(n, d * system.reference_omega)])
 
 
-def engine_problem(case, angles, engine=None, newton_tol: float = FLOW_NEWTON_TOL, keep: int = 8) -> OrbitProblem:
+class EngineOrbits:
     """The periodic orbits of ``case`` along the reference speed (rpm) through the section where
-    the spools are at ``angles``: an :class:`~rotorstudy.orbits.OrbitProblem` whose flow, its
-    exact tangent (:func:`engine_flow_jvp`) and scale build the system at each speed met
-    (sharing the speed-independent parts; the last ``keep`` are kept)."""
-    cache: dict = {}
+    the spools are at ``angles``: the systems at the speeds met (sharing the speed-independent
+    parts; the last ``keep`` are kept), their flows and exact tangents, and at each speed a start
+    of its own, the settled time integration from the static equilibrium, with the largest
+    Lyapunov exponent of the state there.
 
-    def system_at(rpm):
+    ``angles`` must be a whole number of forcing periods from zero (the static start's), as
+    every settled start is made to be (:meth:`settled`): all sections are then one.
+    ``lyapunov_revolutions`` and ``lyapunov_windows`` set the exponent's run
+    (:func:`~.lyapunov.largest_lyapunov_exponent`); it counts as positive beyond
+    ``lyapunov_sigmas`` standard errors. ``built``: systems of ``case`` already built, kept as
+    the ones at their speeds.
+    """
+
+    def __init__(self, case, angles, engine=None, newton_tol: float = FLOW_NEWTON_TOL, keep: int = 8,
+                 lyapunov_revolutions: float = 64.0, lyapunov_windows: int = 8, lyapunov_sigmas: float = 3.0,
+                 built=()):
+        self.case, self.engine, self.newton_tol, self.keep = case, engine, newton_tol, keep
+        self.angles = np.asarray(angles, float).copy()
+        self.lyapunov_revolutions, self.lyapunov_windows = float(lyapunov_revolutions), int(lyapunov_windows)
+        self.lyapunov_sigmas = float(lyapunov_sigmas)
+        self._systems: dict = {}
+        self._settled: dict = {}
+        self._last = None  # the last flow: (rpm, x, Phi(x), its LinkTrajectory), for the tangent's replays
+        self._tape = None  # (trajectory, its Linearisation): the last replayed flow's, a buffer the next reuses
+        for system in built:
+            self._systems[float(system.rpm)] = system
+
+    def system(self, rpm):
+        """The system at ``rpm`` (:func:`~.system.build_system`)."""
         key = float(rpm)
-        if key not in cache:
-            like = next(reversed(cache.values()))[0] if cache else None
-            system = build_system(case, key, engine=engine, like=like)
-            if len(cache) >= keep:
-                cache.pop(next(iter(cache)))
-            cache[key] = (system, engine_flow(system, angles, newton_tol)[0], engine_flow_jvp(system, angles, newton_tol))
-        return cache[key]
+        if key not in self._systems:
+            like = next(reversed(self._systems.values())) if self._systems else None
+            system = build_system(self.case, key, engine=self.engine, like=like)
+            if len(self._systems) >= self.keep:
+                self._systems.pop(next(iter(self._systems)))
+            self._systems[key] = system
+        return self._systems[key]
 
-    return OrbitProblem(flow_at=lambda x, rpm: system_at(rpm)[1](x),
-                        scale_at=lambda x, rpm: engine_scale(system_at(rpm)[0], x),
-                        tangent_at=lambda x, V, rpm: system_at(rpm)[2](x, V))
+    def settled(self, rpm):
+        """The time integration at ``rpm`` from the static equilibrium, run by the study's settling
+        test (:func:`~.simulate.run_operating_point`) and on to the next whole forcing period,
+        and the largest Lyapunov exponent of the state there (a copy runs it):
+        ``(state, verdict, LyapunovEstimate)``, kept per speed; ``(None, "diverged: ...", None)``
+        where the integration diverges."""
+        from .lyapunov import largest_lyapunov_exponent
+        from .simulate import run_operating_point, start_state
+
+        from .system import SimulationError
+
+        key = float(rpm)
+        if key not in self._settled:
+            system = self.system(key)
+            try:
+                rec, state = run_operating_point(system, start_state(system))
+            except SimulationError as exc:
+                self._settled[key] = (None, f"diverged: {exc}", None)
+                return self._settled[key]
+            per = forcing_period_steps(system)
+            done = int(round(state.t / system.dt))
+            advance(system, state, (-done) % per)
+            lyap = largest_lyapunov_exponent(system, state.copy(), revolutions=self.lyapunov_revolutions,
+                                             windows=self.lyapunov_windows, newton_tol=self.newton_tol)
+            self._settled[key] = (state, rec.settling.verdict, lyap)
+        return self._settled[key]
+
+    def settled_if_run(self, rpm):
+        """:meth:`settled` at ``rpm`` if it was run, else None (nothing is run)."""
+        return self._settled.get(float(rpm))
+
+    def restart(self, rpm):
+        """A start for shooting at ``rpm`` of its own (:attr:`rotorstudy.orbits.OrbitProblem.restart_at`):
+        the settled state, or None where its largest Lyapunov exponent is positive (no periodic
+        orbit attracts it); with a note of the verdict and the exponent."""
+        state, verdict, lyap = self.settled(rpm)
+        if state is None:
+            return None, f"no start: the time integration {verdict}"
+        said = (f"settled time integration {verdict}; largest Lyapunov exponent {lyap.exponent:.3g} +- "
+                f"{lyap.standard_error:.2g} 1/s at {lyap.steps_per_revolution} steps per revolution")
+        if lyap.positive(self.lyapunov_sigmas):
+            return None, f"no periodic orbit attracts: chaotic ({said})"
+        return np.concatenate([state.q, state.v]), said
+
+    def flow(self, x, rpm):
+        """The flow map over the forcing period at ``rpm`` (:func:`engine_flow`), keeping the run's
+        link trajectory for :meth:`tangent` (the last run only); NaN where the run from ``x``
+        diverges (a trial point of shooting outside the physics: an SFD ring through its
+        clearance), which shooting takes as a worse residual."""
+        from .system import SimulationError
+
+        system = self.system(rpm)
+        x = np.asarray(x, float)
+        st = section_state(system, x, self.angles)
+        try:
+            run = advance(system, st, forcing_period_steps(system), newton_tol=self.newton_tol, keep_links=True)
+        except SimulationError:
+            self._last = None
+            return np.full(2 * system.n, np.nan)
+        phi = np.concatenate([st.q, st.v])
+        self._last = (float(rpm), x.copy(), phi, run.links)
+        return phi.copy()
+
+    def tangent(self, x, V, rpm):
+        """``(Phi(x), V dPhi/dx^T)`` at ``rpm``, as :func:`engine_flow_jvp` gives it, with the
+        tangent replayed along the last flow when that was from ``x`` (the products of one Newton
+        update, or of the multipliers, share their base point): the vectors' cost alone, no link
+        solve (:func:`~.simulate.replay_tangent`; the same numbers)."""
+        from .simulate import replay_tangent
+
+        x = np.asarray(x, float)
+        last = self._last
+        if last is None or last[0] != float(rpm) or not np.array_equal(last[1], x):
+            self.flow(x, rpm)
+        _, _, phi, trajectory = self._last
+        system = self.system(rpm)
+        n = system.n
+        V = np.atleast_2d(np.asarray(V, float))
+        dq, dv = V[:, :n].copy(), V[:, n:].copy()
+        da = np.atleast_2d(system.acceleration_tangent(x[:n], x[n:], self.angles, dq, dv))
+        if self._tape is not None and self._tape[0] is not trajectory:
+            self._tape[0].tape = None  # its tape is about to hold another run's steps
+        replay_tangent(system, trajectory, (dq, dv, da), tape=None if self._tape is None else self._tape[1])
+        self._tape = (trajectory, trajectory.tape)  # one tape, reused from base point to base point
+        return phi.copy(), np.hstack([dq, dv])
+
+    def problem(self, restart: bool = True) -> OrbitProblem:
+        """The :class:`~rotorstudy.orbits.OrbitProblem`: :meth:`flow`, its exact tangent
+        (:meth:`tangent`), the scale and, with ``restart``, :meth:`restart`."""
+        return OrbitProblem(flow_at=self.flow, scale_at=lambda x, rpm: engine_scale(self.system(rpm), x),
+                            tangent_at=self.tangent, restart_at=self.restart if restart else None)
+
+
+def engine_problem(case, angles, engine=None, newton_tol: float = FLOW_NEWTON_TOL, keep: int = 8,
+                   restart: bool = False) -> OrbitProblem:
+    """The periodic orbits of ``case`` along the reference speed (rpm) through the section where
+    the spools are at ``angles``, as an :class:`~rotorstudy.orbits.OrbitProblem`
+    (:class:`EngineOrbits`; with ``restart``, a start of its own at each speed)."""
+    return EngineOrbits(case, angles, engine=engine, newton_tol=newton_tol, keep=keep).problem(restart)
 
 
 def orbit_record(system, angles, x, dofs, velocities: bool = False):
@@ -109,5 +229,5 @@ def orbit_record(system, angles, x, dofs, velocities: bool = False):
     return (run.rec_q, run.rec_v) if velocities else run.rec_q
 
 
-__all__ = ["engine_problem", "engine_flow", "engine_flow_jvp", "engine_scale", "forcing_period_steps", "orbit_record", "section_state",
+__all__ = ["EngineOrbits", "engine_problem", "engine_flow", "engine_flow_jvp", "engine_scale", "forcing_period_steps", "orbit_record", "section_state",
            "FLOW_NEWTON_TOL"]

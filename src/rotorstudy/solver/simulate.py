@@ -231,7 +231,7 @@ def advance(system: System, state: State, n_steps: int, rec_dofs=None, newton_to
     perm = sa["perm"]
     m2 = sa["dof_a"].shape[0]
     start = LinkTrajectory(state.t, state.q.copy(), state.v.copy(), np.asarray(state.angles, float).copy(),
-                           np.zeros((int(n_steps) if keep_links else 0, 3 * m2)))
+                           np.empty((int(n_steps) if keep_links else 0, 3 * m2)))
     q, v, a = state.q[perm], state.v[perm], state.a[perm]  # block order (set_time_step)
     linear, loads, links = _run_inputs(system, state.angles)
     record = Recording(rec_idx, 1 if rec_dofs is not None else 0, rec_q, rec_v, rec_eps, start.rows)
@@ -263,12 +263,15 @@ def advance(system: System, state: State, n_steps: int, rec_dofs=None, newton_to
     return Advanced(rec_q, rec_v, newton / max(n_steps, 1), eps_peak, rec_eps, work, start if keep_links else None)
 
 
-def replay_tangent(system: System, trajectory: LinkTrajectory, tangent) -> None:
+def replay_tangent(system: System, trajectory: LinkTrajectory, tangent, tape=None) -> None:
     """Carry the tangent vectors ``tangent = (dq, dv, da)`` (k, n; assembly order; at the
     trajectory's start, in place) along the run that kept ``trajectory`` (:func:`advance` with
     ``keep_links``): the same numbers as carrying them along that run, at the cost of the
     tangent alone (no link solve; the first replay also linearises each step and keeps it,
-    8 (2L)^2 + 64 L bytes a step, which the later ones read back)."""
+    8 (2L)^2 + 64 L bytes a step, which the later ones read back). ``tape``: a
+    :class:`~.tangent.Linearisation` of the same size to reuse for that (a run's tape is
+    hundreds of MB at fine steps: allocating one per run costs its page faults), else one is
+    allocated."""
     sa = system.step_arrays
     perm = sa["perm"]
     m2 = sa["dof_a"].shape[0]
@@ -278,7 +281,11 @@ def replay_tangent(system: System, trajectory: LinkTrajectory, tangent) -> None:
     sc = scheme(system.dt, sa["rho_inf"])
     steps = trajectory.rows.shape[0]
     if trajectory.tape is None:
-        trajectory.tape = linearisation_tape(steps, m2, system.links.n)
+        if tape is not None and tape.jac.shape == (steps, m2, m2) and tape.kmat.shape[1] == system.links.n:
+            tape.filled[0] = False
+            trajectory.tape = tape
+        else:
+            trajectory.tape = linearisation_tape(steps, m2, system.links.n)
     tangent_replay(trajectory.q[perm], trajectory.v[perm], sc, steps, linear0, loads0, links, trajectory.rows,
                    trajectory.tape, tan)
     _tangent_out(system, tan, tangent)

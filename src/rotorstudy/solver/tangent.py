@@ -166,8 +166,8 @@ Linearisation = namedtuple("Linearisation", ["kmat", "dmat", "jac", "piv", "fill
 
 def linearisation_tape(n_steps: int, m2: int, nl: int) -> Linearisation:
     """An empty :class:`Linearisation` of ``n_steps`` steps (8 (2L)^2 + 64 L bytes a step)."""
-    return Linearisation(np.zeros((n_steps, nl, 2, 2)), np.zeros((n_steps, nl, 2, 2)), np.zeros((n_steps, m2, m2)),
-                         np.zeros((n_steps, m2), dtype=np.int64), np.zeros(1, dtype=np.bool_))
+    return Linearisation(np.empty((n_steps, nl, 2, 2)), np.empty((n_steps, nl, 2, 2)), np.empty((n_steps, m2, m2)),
+                         np.empty((n_steps, m2), dtype=np.int64), np.zeros(1, dtype=np.bool_))
 
 
 @njit(cache=True, _nrt=False)

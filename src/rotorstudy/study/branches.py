@@ -8,7 +8,7 @@ import xarray as xr
 from ..engine.kinematics import reference_spool
 from ..engine.model import load_engine
 from ..io import case_provenance, write_csv
-from ..solver import build_system, case_from_dict, run_operating_point
+from ..solver import build_system, case_from_dict
 from ..solver.simulate import Record
 from .sweep import section_samples
 
@@ -26,17 +26,21 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
     the orbit's peak-to-peak at the recorded nodes; ``changes`` one dict per located change.
     """
     from ..orbits import ContinuationOptions, ShootingOptions, continuation, stability
-    from ..solver.engine_orbits import engine_problem, orbit_record
+    from ..solver.engine_orbits import EngineOrbits, orbit_record
 
     case = case_from_dict(dict(case_doc, name=name), name)
     engine = load_engine(case.engine_path, overrides=case.engine_overrides())
     system = build_system(case, float(rpms[0]), engine=engine)
-    _, state = run_operating_point(system)
-    angles = state.angles.copy()
+    angles = np.zeros(len(system.omegas))  # the static start's: every settled start is whole forcing periods on
+    orbits = EngineOrbits(case, angles, engine=engine)
+    state, verdict, _ = orbits.settled(float(rpms[0]))
+    if state is None:
+        raise ValueError(f"{name}: the periodic branch starts at {float(rpms[0]):g} rpm, where the time integration "
+                         f"{verdict}")
     step = float(abs(rpms[1] - rpms[0])) if len(rpms) > 1 else 100.0
     options = ContinuationOptions(method=method, locate_tol=locate_tol, p_scale=step, ds=1.0, ds_max=2.0,
-                                  shooting=ShootingOptions(multipliers=k))
-    branch = continuation(engine_problem(case, angles, engine=engine), np.concatenate([state.q, state.v]), rpms,
+                                  shooting=ShootingOptions(multipliers=k, stall_updates=STALL_UPDATES))
+    branch = continuation(orbits.problem(restart=method == "natural"), np.concatenate([state.q, state.v]), rpms,
                           options, name=case.name)
     points, changes = branch.points, branch.changes
     rpms = np.array([pt.parameter for pt in points])
@@ -59,6 +63,7 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
             sections[i] = section_samples(like, rec, n_common)["common"].reshape(n_common, len(nodes), 2)
     mu = np.array([pt.multipliers for pt in points])
     verdict = [stability(pt.multipliers) if pt.converged else "not converged" for pt in points]
+    ds_state = [orbit_state(pt, verdict[i]) for i, pt in enumerate(points)]
     ds = xr.Dataset(coords={
         "rpm": ("rpm", np.asarray(rpms, float), {"units": "rpm",
                                                  "long_name": f"{reference_spool(engine)} (reference spool) speed"}),
@@ -67,14 +72,29 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
     })
     ds["converged"] = ("rpm", np.array([pt.converged for pt in points], dtype=np.int8),
                        {"long_name": "shooting converged"})
+    ds["restarted"] = ("rpm", np.array([pt.restarted for pt in points], dtype=np.int8),
+                       {"long_name": "shot from the settled time integration at this speed, not from the branch"})
+    lyap = [orbits.settled_if_run(pt.parameter) or (None, "", None) for pt in points]
+    ds["settled_verdict"] = ("rpm", np.array([v for _, v, _ in lyap], dtype=str),
+                             {"long_name": "the settling test's verdict of the time integration at this speed "
+                                           "(empty: not run, the branch's orbit converged)"})
+    ds["lyapunov_exponent"] = ("rpm", np.array([e.exponent if e else np.nan for *_, e in lyap]), {
+        "units": "1/s", "long_name": "largest Lyapunov exponent of the settled state (exact tangent; NaN: not run)"})
+    ds["lyapunov_standard_error"] = ("rpm", np.array([e.standard_error if e else np.nan for *_, e in lyap]), {
+        "units": "1/s", "long_name": "its standard error over the windows"})
+    ds["note"] = ("rpm", np.array([pt.note for pt in points], dtype=str),
+                  {"long_name": "what the settled start said where the branch's orbit did not converge"})
     ds["residual"] = ("rpm", np.array([pt.residual for pt in points]),
                       {"units": "1", "long_name": "max |Phi_T(x) - x| / scale at the end of shooting"})
     ds["flow_evaluations"] = ("rpm", np.array([pt.flow_evaluations for pt in points]),
-                              {"units": "1", "long_name": "integrations over one forcing period"})
+                              {"units": "1", "long_name": "integrations over one forcing period (shooting)"})
+    ds["tangent_products"] = ("rpm", np.array([pt.tangent_products for pt in points]), {
+        "units": "1", "long_name": "products with the monodromy matrix by the exact tangent (shooting)"})
     ds["multiplier_modulus"] = (("rpm", "multiplier"), np.abs(mu), {"units": "1", "long_name": "|Floquet multiplier|"})
     ds["multiplier_argument"] = (("rpm", "multiplier"), np.angle(mu), {"units": "rad", "long_name": "arg of the multiplier"})
     ds["stable"] = ("rpm", np.array([v == "stable" for v in verdict], dtype=np.int8),
                     {"long_name": "all multipliers inside the unit circle (by 1e-3)"})
+    ds["state"] = ("rpm", np.array(ds_state, dtype=str), {"long_name": "what is at this speed (orbit_state)"})
     ds["peak_to_peak"] = (("rpm", "node", "direction"), pp, {"units": "m", "long_name": "peak-to-peak over the orbit"})
     ds["poincare_common"] = (("rpm", "sample_common", "node", "direction"), sections, {
         "units": "m", "long_name": "the orbit at the Poincare section once per common period of the spools "
@@ -82,6 +102,7 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
     ds.attrs.update(case_provenance(case, engine, {
         "study": name,
         "forcing_period_revolutions": float(system.forcing_period() or float("nan")),
+        "steps_per_revolution": int(system.steps_per_revolution),
         "method": "shooting (Newton-GMRES) on the forcing-period map of the whole state from the settled "
                   f"time integration at the first speed; {method} continuation",
         "folds_rpm": " ".join(f"{f:.1f}" for f in branch.folds),
@@ -92,6 +113,96 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
                  multipliers_high=" ".join(f"{m:.4g}" for m in c["multipliers_high"]), note=c.get("note", ""))
             for c in changes]
     return ds, rows
+
+
+#: shooting gives up when the residual has not halved over this many Newton updates in a row
+#: (ShootingOptions.stall_updates): a chaotic flow has no fixed point to converge to
+STALL_UPDATES = 3
+
+#: the words of :func:`orbit_state`
+ORBIT_STATES = ("stable periodic orbit", "unstable periodic orbit", "marginal periodic orbit",
+                "chaotic: no periodic orbit attracts", "shooting did not converge", "diverged")
+
+
+def orbit_state(point, stability_verdict: str) -> str:
+    """What a branch point says is at its speed (one of :data:`ORBIT_STATES`): the orbit and its
+    stability where shooting converged; chaos where the settled state's largest Lyapunov exponent
+    is positive and nothing was shot; divergence where the time integration diverged; else that
+    shooting did not converge."""
+    if point.converged:
+        return f"{stability_verdict} periodic orbit"
+    if point.note.startswith("no periodic orbit attracts"):
+        return ORBIT_STATES[3]
+    if point.note.startswith("no start: the time integration diverged"):
+        return ORBIT_STATES[5]
+    return ORBIT_STATES[4]
+
+
+def branch_points(branch: xr.Dataset, speed_factor: float = 1.0) -> list:
+    """Each speed of a branch dataset (:func:`periodic_branch`) as ``{"rpm": speed x
+    speed_factor, "state": what is there, with its numbers}``: the orbit's stability and
+    largest multiplier, or the chaos and its Lyapunov exponent (for
+    :func:`rotorstudy.comparison.route_rows`)."""
+    steps = branch.attrs.get("steps_per_revolution", "")
+    out = []
+    for i, rpm in enumerate(branch["rpm"].values):
+        state = str(branch["state"].values[i]) if "state" in branch else ""
+        if bool(branch["converged"].values[i]):
+            state += f" (|mu|max {float(branch['multiplier_modulus'].values[i].max()):.3g})"
+        elif "lyapunov_exponent" in branch and np.isfinite(branch["lyapunov_exponent"].values[i]):
+            state += (f" (largest Lyapunov exponent {float(branch['lyapunov_exponent'].values[i]):.3g} +- "
+                      f"{float(branch['lyapunov_standard_error'].values[i]):.2g} 1/s at {steps} steps per revolution)")
+        out.append(dict(rpm=float(rpm) * speed_factor, state=state))
+    return out
+
+
+ORBIT_STATE_FIELDS = ["rpm", "state", "largest_multiplier", "lyapunov_per_s", "lyapunov_standard_error",
+                      "settled_verdict", "sweep_regimes", "full_state", "note"]
+
+
+def orbit_state_rows(branch: xr.Dataset, sweep: xr.Dataset | None = None) -> list:
+    """Per speed of a branch dataset (:func:`periodic_branch`): what is there, its numbers, the
+    sweep's regime label at each recorded node at that speed (its first branch), and what that
+    says of the whole state: where the sweep calls the nodes periodic but the full state's
+    largest Lyapunov exponent is positive, ``periodic at the observed nodes, chaotic in the
+    full state`` (the outer rings rattling in their clearance)."""
+    from ..analysis.regimes import REGIMES
+
+    rows = []
+    for i, rpm in enumerate(branch["rpm"].values):
+        labels = []
+        if sweep is not None and float(rpm) in set(sweep["rpm"].values.tolist()):
+            codes = sweep["regime_code"].isel(branch=0).sel(rpm=float(rpm))
+            labels = [f"node {int(nd)}: {REGIMES[int(codes.sel(node=nd))]}" for nd in codes["node"].values]
+        state = str(branch["state"].values[i])
+        periodic_nodes = bool(labels) and all("period-" in lab for lab in labels)
+        if state.startswith("chaotic"):
+            whole = "periodic at the observed nodes, chaotic in the full state" if periodic_nodes else "chaotic"
+        elif state.endswith("periodic orbit"):
+            whole = "periodic"
+        elif state == "diverged":
+            whole = "diverged"
+        else:
+            whole = "unknown: shooting did not converge and the exponent is not positive beyond its error"
+        mu = branch["multiplier_modulus"].values[i]
+        rows.append(dict(rpm=float(rpm), state=state,
+                         largest_multiplier=float(np.nanmax(mu)) if np.isfinite(mu).any() else float("nan"),
+                         lyapunov_per_s=float(branch["lyapunov_exponent"].values[i]),
+                         lyapunov_standard_error=float(branch["lyapunov_standard_error"].values[i]),
+                         settled_verdict=str(branch["settled_verdict"].values[i]), sweep_regimes="; ".join(labels),
+                         full_state=whole, note=str(branch["note"].values[i])))
+    return rows
+
+
+def write_orbit_state_table(path, branch: xr.Dataset, sweep: xr.Dataset | None, study: str) -> None:
+    """:func:`orbit_state_rows` as CSV, under a header that says how each column was found."""
+    steps = branch.attrs.get("steps_per_revolution", "?")
+    write_csv(path, orbit_state_rows(branch, sweep), ORBIT_STATE_FIELDS, [
+        f"what is at each speed of the periodic branch of {study} (rpm of the reference spool), at {steps} time steps "
+        "per revolution: the orbit by shooting and its largest Floquet multiplier, or, where the branch's orbit did "
+        "not converge, the settled time integration from the static equilibrium and its largest Lyapunov exponent "
+        "(exact tangent; positive beyond 3 standard errors: chaotic, nothing shot)",
+        "sweep_regimes: the study's sweep at that speed (its own step); full_state: what both say of the whole state"])
 
 
 def _orbit_section_count(system) -> int:

@@ -113,16 +113,27 @@ def validate_config(config: dict, schema_path, filename: str = "config/config.ya
             problems.append(f"{where}.rpm_stop: {sw['rpm_stop']!r} is not on the grid rpm_start + k rpm_step "
                             f"({sw['rpm_start']!r} + k {sw['rpm_step']!r}); allowed: e.g. "
                             f"{sw['rpm_start'] + np.floor(span) * sw['rpm_step']:g}")
-    for i, study in enumerate((config.get("orbits") or {}).get("studies", [])):
+    for study, opts in orbit_studies(config).items():
+        where = f"orbits.studies.{study}"
         if study not in config["studies"]:
-            problems.append(f"orbits.studies[{i}]: unknown study {study!r}; allowed: {', '.join(config['studies'])}")
+            problems.append(f"{where}: unknown study {study!r}; allowed: {', '.join(config['studies'])}")
         elif not config["studies"][study]["figures"]:
-            problems.append(f"orbits.studies[{i}]: study {study!r} draws no figure (its first figure's node is used)")
+            problems.append(f"{where}: study {study!r} draws no figure (its first figure's node is used)")
         else:
-            ratio = float(config["orbits"]["rpm_step"]) / float(sweep_settings(config, study)["rpm_step"])
+            ratio = opts["rpm_step"] / float(sweep_settings(config, study)["rpm_step"])
             if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
-                problems.append(f"orbits.rpm_step: {config['orbits']['rpm_step']!r} is not a whole multiple of "
+                key = f"orbits.studies.{study}.rpm_step" if "rpm_step" in opts["given"] else "orbits.rpm_step"
+                problems.append(f"{key}: {opts['rpm_step']!r} is not a whole multiple of "
                                 f"study {study!r}'s rpm_step ({sweep_settings(config, study)['rpm_step']!r})")
+            try:
+                grid = speed_grid(config, study)
+            except (ValueError, OverflowError):  # a sweep with no grid: its own problem is said above
+                grid = np.zeros(0)
+            for i, rpm in enumerate(opts["extra_rpm"] if len(grid) else []):
+                if not np.isclose(grid, rpm, rtol=0, atol=1e-6).any():
+                    problems.append(f"orbits.studies.{study}.extra_rpm[{i}]: {rpm!r} is not a speed of the study's "
+                                    f"sweep; allowed: {grid[0]:g} to {grid[-1]:g} every "
+                                    f"{sweep_settings(config, study)['rpm_step']:g} rpm")
     figures = [f for st in config["studies"].values() for f in st["figures"]]
     for f in sorted({f for f in figures if figures.count(f) > 1}):
         problems.append(f"studies.*.figures.{f}: drawn by two studies; allowed: one study per figure")
@@ -183,6 +194,42 @@ def _engine_reference_problems(config, root) -> list:
     for t, spec in config.get("sfd", {"targets": {}})["targets"].items():
         named(f"sfd.targets.{t}", spec["node"], spec["spool"])
     return problems
+
+
+def orbit_studies(config: dict) -> dict:
+    """The studies whose periodic orbits are shot (``config["orbits"]["studies"]``: names mapped
+    to their own options, or to none), each with its ``rpm_step`` (its own, else
+    ``orbits.rpm_step``), its ``steps_per_revolution`` (its own, else None: the study's) and the
+    keys it ``given`` itself; ``extra_rpm``, speeds added to its grid (for instance where the
+    paper names a bifurcation)."""
+    spec = config.get("orbits") or {}
+    out = {}
+    for name, opts in (spec.get("studies") or {}).items():
+        opts = opts or {}
+        out[name] = dict(rpm_step=float(opts.get("rpm_step", spec.get("rpm_step", 0.0))),
+                         steps_per_revolution=opts.get("steps_per_revolution"),
+                         extra_rpm=[float(r) for r in opts.get("extra_rpm", [])], given=sorted(opts))
+    return out
+
+
+def orbit_speeds(config: dict, study: str) -> np.ndarray:
+    """The speeds at which ``study``'s periodic orbits are shot: its sweep's grid every
+    ``rpm_step`` rpm (:func:`orbit_studies`; a whole multiple of the sweep's step) and its
+    ``extra_rpm`` (on the sweep's grid), in order."""
+    grid = speed_grid(config, study)
+    opts = orbit_studies(config)[study]
+    every = max(1, int(round(opts["rpm_step"] / sweep_settings(config, study)["rpm_step"])))
+    return np.union1d(grid[::every], np.asarray(opts["extra_rpm"], float))
+
+
+def orbit_case_dict(config: dict, study: str, root: Path) -> dict:
+    """The case of ``study`` whose periodic orbits are shot: its sweep's (:func:`case_dict`), with
+    the study's own ``steps_per_revolution`` of the ``orbits`` block where it has one."""
+    doc = case_dict(config, all_studies(config)[study], root)
+    steps = orbit_studies(config)[study]["steps_per_revolution"]
+    if steps is not None:
+        doc = deep_merge(doc, {"integration": {"steps_per_revolution": int(steps)}})
+    return doc
 
 
 def case_dict(config: dict, block: dict, root: Path) -> dict:
