@@ -136,9 +136,10 @@ def test_paper_routes_beside_the_located_bifurcations():
     assert route_rows("f", "s", routes[:1], None, 1.0, None)[0]["verdict"] == "no periodic branch computed for this study"
     # within 10 % of the paper's speed; the branch's nearest speed and what is there beside it
     points = [dict(rpm=15000.0, state="stable periodic orbit (|mu|max 0.8)"),
-              dict(rpm=16800.0, state="chaotic: no periodic orbit attracts (Lyapunov exponent 200 +- 40 1/s)")]
+              dict(rpm=16800.0, state="chaotic: no periodic orbit attracts (Lyapunov exponent 200 +- 40 1/s)"),
+              dict(rpm=26000.0, state="stable periodic orbit (|mu|max 0.5)")]
     row = route_rows("f", "s", [dict(rpm=24000, route="period-doubling")], changes[:1], 1.0, (0.0, 1e5), points)[0]
-    assert row["verdict"] == "same type, within 10 %" and row["nearest_rpm"] == 16800.0
+    assert row["verdict"] == "same type, within 10 %" and row["nearest_rpm"] == 26000.0
     row = route_rows("f", "s", [dict(rpm=20000, route="period-doubling")], changes[:1], 1.0, (0.0, 1e5), points)[0]
     assert row["verdict"].startswith("same type, more than 10 % away; no periodic orbit attracts at the branch's nearest")
     assert row["difference_rpm"] == pytest.approx(4650.0)
@@ -150,3 +151,5 @@ def test_paper_routes_beside_the_located_bifurcations():
     assert row["ours_type"] == "Neimark-Sacker" and row["nearest_rpm"] == 15000.0
     row = route_rows("f", "s", [dict(rpm=15500, route="fold")], changes, 1.0, (0.0, 1e5), points)[0]
     assert row["verdict"] == "no change of this type; the orbit is stable at the branch's nearest speed"
+    row = route_rows("f", "s", [dict(rpm=27000, route="fold")], changes, 1.0, (0.0, 1e5), points)[0]
+    assert row["verdict"] == "outside the speeds of the branch" and row["nearest_rpm"] == 26000.0

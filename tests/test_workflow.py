@@ -361,7 +361,7 @@ def test_periodic_branches_target(tiny_run, tmp_path):
     # the tiny branch (20000-26000 rpm); the other studies have no branch
     routes = list(csv.DictReader(l for l in open(res / "tables" / "routes_vs_paper.csv") if not l.startswith("#")))
     by_fig = {(r["figure"], r["paper_route"]): r for r in routes}
-    assert by_fig[("fig14a", "Neimark-Sacker")]["verdict"] == "outside the speeds where the branch converged"
+    assert by_fig[("fig14a", "Neimark-Sacker")]["verdict"] == "outside the speeds of the branch"
     assert by_fig[("fig10a", "period-doubling")]["verdict"] == "no periodic branch computed for this study"
     assert {r["figure"] for r in routes} == {"fig10a", "fig11a", "fig14a", "fig16a"}
     # an edit of plots.py redraws the branch figures and shoots nothing again

@@ -239,7 +239,10 @@ def route_rows(figure: str, study: str, routes: list, changes: list | None, spee
                 row["verdict"] = "same type, within 10 %"
                 rows.append(row)
                 continue
-        if near is not None:  # absent near the paper's speed: what the branch has there instead
+        speeds = [float(pt["rpm"]) for pt in points] if points else []
+        if speeds and not min(speeds) <= paper_rpm <= max(speeds):
+            row["verdict"] = "outside the speeds of the branch"
+        elif near is not None:  # absent near the paper's speed: what the branch has there instead
             what = str(near["state"])
             if what.startswith("chaotic"):
                 there = "no periodic orbit attracts at the branch's nearest speed (chaotic)"
