@@ -248,10 +248,12 @@ def _cmd_orbit(args) -> int:
           f"{orbit.flow_evaluations} integrations and {orbit.tangent_products} tangent products; orbit - "
           f"integration at the recorded nodes: {np.abs(orbit.x[rec] - x0[rec]).max() / ptp:.2g} of the peak-to-peak")
     if not orbit.converged:
-        lyap = largest_lyapunov_exponent(system, state.copy(), revolutions=64, windows=8)
+        lyap = largest_lyapunov_exponent(system, state.copy(), revolutions=orbits.lyapunov_revolutions,
+                                         windows=orbits.lyapunov_windows, newton_tol=orbits.newton_tol)
         print(f"largest Lyapunov exponent of the settled state: {lyap.exponent:.3g} +- {lyap.standard_error:.2g} 1/s at "
               f"{system.steps_per_revolution} steps per revolution: "
-              + ("positive, chaotic: no periodic orbit attracts" if lyap.positive() else "not positive beyond 3 errors"))
+              + ("positive, chaotic: no periodic orbit attracts" if lyap.positive(orbits.lyapunov_sigmas)
+                 else f"not positive beyond {orbits.lyapunov_sigmas:g} errors"))
         return 1
     mu = floquet_multipliers(flow, orbit.x, scale, options, tangent)
     print(f"Floquet multipliers (largest {args.k}): " + ", ".join(f"{m:.4g}" for m in mu))

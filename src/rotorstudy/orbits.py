@@ -7,8 +7,9 @@ A periodic steady state of period ``T`` is a fixed point of the flow map over on
 product of the monodromy matrix ``M = dPhi_T/dx`` with a vector is the problem's exact tangent
 of the flow where it has one, else a directional difference of two integrations over one
 period. :func:`floquet_multipliers` gives the eigenvalues of ``M`` of largest modulus (ARPACK on
-the same products): the orbit is stable when all of them lie inside the unit circle; a real multiplier through +1 marks a fold, through -1 a period doubling, a
-complex pair a Neimark-Sacker bifurcation.
+the same products): the orbit is stable when all of them lie inside the unit circle; a real
+multiplier through +1 marks a fold, through -1 a period doubling, a complex pair a Neimark-Sacker
+bifurcation.
 
 The problem is an :class:`OrbitProblem` (the flow over one period at a parameter, and a scale of
 the state, so that displacements and velocities weigh alike); the algorithms take their options

@@ -53,19 +53,26 @@ def engine_flow(system, angles, newton_tol: float = FLOW_NEWTON_TOL):
     return flow, steps
 
 
+def section_tangent(system, x, angles, dX):
+    """The rows of ``dX`` (k, 2n) as tangent vectors ``(dq, dv, da)`` at the section state
+    ``x = (q, v)`` where the spools are at ``angles``: ``da`` the tangent of the consistent
+    acceleration there."""
+    n = system.n
+    dX = np.atleast_2d(np.asarray(dX, float))
+    dq, dv = dX[:, :n].copy(), dX[:, n:].copy()
+    return dq, dv, np.atleast_2d(system.acceleration_tangent(x[:n], x[n:], angles, dq, dv))
+
+
 def engine_flow_jvp(system, angles, newton_tol: float = FLOW_NEWTON_TOL):
     """The flow map of :func:`engine_flow` with its exact derivative (:mod:`.tangent`):
     ``jvp(x, dX) -> (Phi(x), dX dPhi/dx^T)`` for the rows of ``dX`` (k, 2n), the tangent of the
     consistent acceleration at the section included; one run carries all k vectors."""
     steps = forcing_period_steps(system)
     angles = np.asarray(angles, float).copy()
-    n = system.n
 
     def jvp(x, dX):
-        dX = np.atleast_2d(np.asarray(dX, float))
         st = section_state(system, x, angles)
-        dq, dv = dX[:, :n].copy(), dX[:, n:].copy()
-        da = np.atleast_2d(system.acceleration_tangent(st.q, st.v, angles, dq, dv))
+        dq, dv, da = section_tangent(system, np.asarray(x, float), angles, dX)
         advance(system, st, steps, newton_tol=newton_tol, tangent=(dq, dv, da))
         return np.concatenate([st.q, st.v]), np.hstack([dq, dv])
 
@@ -105,7 +112,7 @@ class EngineOrbits:
         self._systems: dict = {}
         self._settled: dict = {}
         self._last = None  # the last flow: (rpm, x, Phi(x), its LinkTrajectory), for the tangent's replays
-        self._tape = None  # (trajectory, its Linearisation): the last replayed flow's, a buffer the next reuses
+        self._tape = None  # the last replayed flow's Linearisation: a buffer the next flow's replays reuse
         for system in built:
             self._systems[float(system.rpm)] = system
 
@@ -128,7 +135,6 @@ class EngineOrbits:
         where the integration diverges."""
         from .lyapunov import largest_lyapunov_exponent
         from .simulate import run_operating_point, start_state
-
         from .system import SimulationError
 
         key = float(rpm)
@@ -196,14 +202,10 @@ class EngineOrbits:
             self.flow(x, rpm)
         _, _, phi, trajectory = self._last
         system = self.system(rpm)
-        n = system.n
-        V = np.atleast_2d(np.asarray(V, float))
-        dq, dv = V[:, :n].copy(), V[:, n:].copy()
-        da = np.atleast_2d(system.acceleration_tangent(x[:n], x[n:], self.angles, dq, dv))
-        if self._tape is not None and self._tape[0] is not trajectory:
-            self._tape[0].tape = None  # its tape is about to hold another run's steps
-        replay_tangent(system, trajectory, (dq, dv, da), tape=None if self._tape is None else self._tape[1])
-        self._tape = (trajectory, trajectory.tape)  # one tape, reused from base point to base point
+        dq, dv, da = section_tangent(system, x, self.angles, V)
+        # one tape, reused from base point to base point: only the last flow is ever replayed
+        replay_tangent(system, trajectory, (dq, dv, da), tape=self._tape)
+        self._tape = trajectory.tape
         return phi.copy(), np.hstack([dq, dv])
 
     def problem(self, restart: bool = True) -> OrbitProblem:
@@ -229,5 +231,5 @@ def orbit_record(system, angles, x, dofs, velocities: bool = False):
     return (run.rec_q, run.rec_v) if velocities else run.rec_q
 
 
-__all__ = ["EngineOrbits", "engine_problem", "engine_flow", "engine_flow_jvp", "engine_scale", "forcing_period_steps", "orbit_record", "section_state",
-           "FLOW_NEWTON_TOL"]
+__all__ = ["EngineOrbits", "engine_problem", "engine_flow", "engine_flow_jvp", "engine_scale", "forcing_period_steps",
+           "orbit_record", "section_state", "section_tangent", "FLOW_NEWTON_TOL"]

@@ -171,28 +171,26 @@ def linearisation_tape(n_steps: int, m2: int, nl: int) -> Linearisation:
 
 
 @njit(cache=True, _nrt=False)
+def _copy(src, dst):
+    """``dst = src`` element by element (C-contiguous arrays of one size)."""
+    s, d = src.reshape(-1), dst.reshape(-1)
+    for i in range(s.shape[0]):
+        d[i] = s[i]
+
+
+@njit(cache=True, _nrt=False)
 def _tape_step(tape, step, jw, store):
     """Keep (``store``) or take back the step's linearisation in ``jw``."""
-    src_k, src_d, src_j, src_p = (jw.kmat, jw.dmat, jw.jac, jw.piv)
-    for l in range(src_k.shape[0]):
-        for i in range(2):
-            for c in range(2):
-                if store:
-                    tape.kmat[step, l, i, c] = src_k[l, i, c]
-                    tape.dmat[step, l, i, c] = src_d[l, i, c]
-                else:
-                    src_k[l, i, c] = tape.kmat[step, l, i, c]
-                    src_d[l, i, c] = tape.dmat[step, l, i, c]
-    for i in range(src_j.shape[0]):
-        if store:
-            tape.piv[step, i] = src_p[i]
-        else:
-            src_p[i] = tape.piv[step, i]
-        for c in range(src_j.shape[1]):
-            if store:
-                tape.jac[step, i, c] = src_j[i, c]
-            else:
-                src_j[i, c] = tape.jac[step, i, c]
+    if store:
+        _copy(jw.kmat, tape.kmat[step])
+        _copy(jw.dmat, tape.dmat[step])
+        _copy(jw.jac, tape.jac[step])
+        _copy(jw.piv, tape.piv[step])
+    else:
+        _copy(tape.kmat[step], jw.kmat)
+        _copy(tape.dmat[step], jw.dmat)
+        _copy(tape.jac[step], jw.jac)
+        _copy(tape.piv[step], jw.piv)
 
 
 @njit(cache=True)
@@ -208,25 +206,22 @@ def tangent_replay(q0, v0, sc, n_steps, linear0, loads0, links, trajectory, tape
     fused = linear0.blk_hist.shape[0] > 0
     n, m2, nl = q0.shape[0], links.dof_a.shape[0], links.kinds.shape[0]
     tw, jw = tangent_work(n, m2, nl)
-    r, rd, r_hat, rd_hat = np.empty(m2), np.empty(m2), np.empty(m2), np.empty(m2)
+    r0, rd0 = np.empty(m2), np.empty(m2)
     phase = np.zeros((nl, 2))
-    _gather(q0, links.dof_a, links.dof_b, r)
-    _gather(v0, links.dof_a, links.dof_b, rd)
+    _gather(q0, links.dof_a, links.dof_b, r0)
+    _gather(v0, links.dof_a, links.dof_b, rd0)
     link_phases(0.0, links.kinds, links.params, links.omegas, links.angle0, phase)
-    tangent_start(tangent, linear0, links, fused, r, rd, phase, tw, jw)
+    tangent_start(tangent, linear0, links, fused, r0, rd0, phase, tw, jw)
     taped = tape.filled[0]
     for step in range(n_steps):
         t_0 = step * sc.dt
         t1 = t_0 + sc.dt
         if taped:
             _tape_step(tape, step, jw, False)
-        else:
-            for i in range(m2):
-                r[i] = trajectory[step, i]
-                r_hat[i] = trajectory[step, m2 + i]
-                rd_hat[i] = trajectory[step, 2 * m2 + i]
+        else:  # the row's (r, r_hat, rd_hat), as _keep_links wrote them
+            row = trajectory[step]
             link_phases(t1, links.kinds, links.params, links.omegas, links.angle0, phase)
-            _step_linearisation(links, sc.cv, r, r_hat, rd_hat, phase, tw, jw)
+            _step_linearisation(links, sc.cv, row[:m2], row[m2:2 * m2], row[2 * m2:], phase, tw, jw)
             _tape_step(tape, step, jw, True)
         _advance_vectors(tangent, sc, fused, linear0, loads0, links, t_0, t1, tw, jw)
     tape.filled[0] = True

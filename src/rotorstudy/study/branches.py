@@ -32,7 +32,7 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
     engine = load_engine(case.engine_path, overrides=case.engine_overrides())
     system = build_system(case, float(rpms[0]), engine=engine)
     angles = np.zeros(len(system.omegas))  # the static start's: every settled start is whole forcing periods on
-    orbits = EngineOrbits(case, angles, engine=engine)
+    orbits = EngineOrbits(case, angles, engine=engine, built=[system])
     state, verdict, _ = orbits.settled(float(rpms[0]))
     if state is None:
         raise ValueError(f"{name}: the periodic branch starts at {float(rpms[0]):g} rpm, where the time integration "
@@ -63,7 +63,8 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
             sections[i] = section_samples(like, rec, n_common)["common"].reshape(n_common, len(nodes), 2)
     mu = np.array([pt.multipliers for pt in points])
     verdict = [stability(pt.multipliers) if pt.converged else "not converged" for pt in points]
-    ds_state = [orbit_state(pt, verdict[i]) for i, pt in enumerate(points)]
+    settled = [orbits.settled_if_run(pt.parameter) for pt in points]
+    ds_state = [orbit_state(pt, v, st, orbits.lyapunov_sigmas) for pt, v, st in zip(points, verdict, settled)]
     ds = xr.Dataset(coords={
         "rpm": ("rpm", np.asarray(rpms, float), {"units": "rpm",
                                                  "long_name": f"{reference_spool(engine)} (reference spool) speed"}),
@@ -74,16 +75,16 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
                        {"long_name": "shooting converged"})
     ds["restarted"] = ("rpm", np.array([pt.restarted for pt in points], dtype=np.int8),
                        {"long_name": "shot from the settled time integration at this speed, not from the branch"})
-    lyap = [orbits.settled_if_run(pt.parameter) or (None, "", None) for pt in points]
+    lyap = [st or (None, "", None) for st in settled]
     ds["settled_verdict"] = ("rpm", np.array([v for _, v, _ in lyap], dtype=str),
                              {"long_name": "the settling test's verdict of the time integration at this speed "
-                                           "(empty: not run, the branch's orbit converged)"})
+                                           "(empty: not run, as in arclength continuation)"})
     ds["lyapunov_exponent"] = ("rpm", np.array([e.exponent if e else np.nan for *_, e in lyap]), {
         "units": "1/s", "long_name": "largest Lyapunov exponent of the settled state (exact tangent; NaN: not run)"})
     ds["lyapunov_standard_error"] = ("rpm", np.array([e.standard_error if e else np.nan for *_, e in lyap]), {
         "units": "1/s", "long_name": "its standard error over the windows"})
     ds["note"] = ("rpm", np.array([pt.note for pt in points], dtype=str),
-                  {"long_name": "what the settled start said where the branch's orbit did not converge"})
+                  {"long_name": "what the settled start at this speed said (its verdict and exponent)"})
     ds["residual"] = ("rpm", np.array([pt.residual for pt in points]),
                       {"units": "1", "long_name": "max |Phi_T(x) - x| / scale at the end of shooting"})
     ds["flow_evaluations"] = ("rpm", np.array([pt.flow_evaluations for pt in points]),
@@ -124,17 +125,20 @@ ORBIT_STATES = ("stable periodic orbit", "unstable periodic orbit", "marginal pe
                 "chaotic: no periodic orbit attracts", "shooting did not converge", "diverged")
 
 
-def orbit_state(point, stability_verdict: str) -> str:
+def orbit_state(point, stability_verdict: str, settled, sigmas: float) -> str:
     """What a branch point says is at its speed (one of :data:`ORBIT_STATES`): the orbit and its
-    stability where shooting converged; chaos where the settled state's largest Lyapunov exponent
-    is positive and nothing was shot; divergence where the time integration diverged; else that
-    shooting did not converge."""
+    stability where shooting converged; else, from the settled time integration there
+    (:meth:`~rotorstudy.solver.engine_orbits.EngineOrbits.settled`, None if not run): divergence
+    where it diverged, chaos where its largest Lyapunov exponent is positive beyond ``sigmas``
+    standard errors (nothing was shot), else that shooting did not converge."""
     if point.converged:
         return f"{stability_verdict} periodic orbit"
-    if point.note.startswith("no periodic orbit attracts"):
-        return ORBIT_STATES[3]
-    if point.note.startswith("no start: the time integration diverged"):
-        return ORBIT_STATES[5]
+    if settled is not None:
+        state, _, lyap = settled
+        if state is None:
+            return ORBIT_STATES[5]
+        if lyap.positive(sigmas):
+            return ORBIT_STATES[3]
     return ORBIT_STATES[4]
 
 
