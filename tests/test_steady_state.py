@@ -232,3 +232,55 @@ def test_a_speed_ended_early_as_irregular_is_irregular_at_the_cap(rpm):
     for j in range(2):
         ind = regime_indicators(rec_cap.t, q[:, j], sec[:, j], stride, f0, on.steps_per_revolution, REGIME_DEFAULTS, 2)
         assert not _class(ind).startswith("period"), (j, REGIMES[ind["regime_code"]])
+
+
+@pytest.mark.parametrize("study, rpm", [("nlrub_r10_c10um", 33000.0), ("nlrub_r15_c10um", 36150.0),
+                                        ("norub_g1_c10um", 42000.0)])
+def test_a_speed_ended_early_as_chaotic_is_irregular_at_the_cap(study, rpm):
+    """Three speeds of the 10 um studies that ran to the 400-revolution cap unsettled (their
+    decay times, 160-190 revolutions, leave the stationarity test no verdict before it): the
+    chaos test ends them after the test and a record (154 revolutions) as chaotic_state, the
+    state's largest Lyapunov exponent positive beyond 3 standard errors. Integrated on to the
+    cap, the motion is still irregular there: not settled, the nodes' orbit residual above the
+    tolerance, and the exponent measured again at the cap still positive beyond 3 errors."""
+    from rotorstudy.solver.lyapunov import largest_lyapunov_exponent
+
+    case = _study_case(study)
+    system = build_system(case, rpm)
+    cap = float(case.integration.max_transient_revolutions)
+    rec, state = run_operating_point(system)
+    st = rec.settling
+    assert st.verdict == "chaotic_state", st.describe()
+    assert st.transient_revolutions < cap / 2 and st.lyapunov_exponent > 3 * st.lyapunov_standard_error
+    assert rec.work["steps"] == len(rec.t) + round(st.transient_revolutions * system.steps_per_revolution)
+    rest = cap - st.transient_revolutions
+    on = build_system(_study_case(study, min_transient_revolutions=rest, max_transient_revolutions=rest + 1,
+                                  chaos_test_revolutions=0), rpm, like=system)
+    rec_cap, state_cap = run_operating_point(on, state)
+    assert rec_cap.settling.verdict != "settled"
+    assert rec_cap.settling.residual > float(case.integration.settle_tolerance)
+    again = largest_lyapunov_exponent(on, state_cap, 32, renormalise_steps=on.steps_per_revolution)
+    assert again.positive(3.0), (again.exponent, again.standard_error)
+
+
+def test_the_chaos_test_runs_only_where_the_stationarity_test_has_no_time_and_a_transient_does_not_pass_it():
+    """Linear supports with rub (linrub_kc_low, 20100 rpm, a stable periodic orbit): with its own
+    decay time (29 revolutions) the speed is not tested and its record is bitwise that of a run
+    without the test; told that its transient decays in 5 s (3350 revolutions: the stationarity
+    test has no time before the cap), the chaos test runs, and the transient from the static
+    equilibrium, however slow it is said to be, gives a negative exponent: the speed is not
+    ended as chaotic, the run goes on (here to the cap, the lag being the 5 s it was told)."""
+    from rotorstudy.solver.simulate import settling_plan
+
+    system = build_system(_study_case("linrub_kc_low"), 20100.0)
+    assert settling_plan(system).chaos_start == -1
+    rec, _ = run_operating_point(system)
+    off = build_system(_study_case("linrub_kc_low", chaos_test_revolutions=0), 20100.0)
+    rec_off, _ = run_operating_point(off)
+    assert rec.settling.verdict == rec_off.settling.verdict == "settled"
+    assert np.array_equal(rec.q, rec_off.q) and np.isnan(rec.settling.lyapunov_exponent)
+    assert settling_plan(system, decay_time=5.0).chaos_start >= 0
+    slow, _ = run_operating_point(system, decay_time=5.0)
+    assert slow.settling.verdict != "chaotic_state"
+    # about -22 +- 9 1/s here; the least-damped linearised mode decays at -1/(29 revolutions) = -11.5 1/s
+    assert slow.settling.lyapunov_exponent < 0.0

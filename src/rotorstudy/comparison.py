@@ -125,12 +125,15 @@ def steady_state_rows(datasets: dict) -> list:
             settled = sel["settled"].values[ok].astype(bool) if "settled" in sel else np.zeros(ok.sum(), bool)
             steady = (sel["verdict"].values[ok] == VERDICTS.index("steady_irregular")) if "verdict" in sel \
                 else np.zeros(ok.sum(), bool)
+            chaotic = (sel["verdict"].values[ok] == VERDICTS.index("chaotic_state")) if "verdict" in sel \
+                else np.zeros(ok.sum(), bool)
             tr = sel["transient_revolutions"].values[ok] if "transient_revolutions" in sel else np.full(ok.sum(), np.nan)
             q = np.nanpercentile(tr, [0, 25, 50, 75, 100]) if np.isfinite(tr).any() else [np.nan] * 5
             work = {k: int(sel[k].values.sum()) for k in WORK_COUNTS if k in sel}  # machine-independent work
             rows.append(dict(study=study, branch=str(b), speeds=int(len(ok)), diverged=int((~ok).sum()),
                              settled=int(settled.sum()), settled_percent=round(100.0 * settled.mean(), 1) if len(settled) else 0.0,
-                             steady_irregular=int(steady.sum()), unsettled=int(unsettled(sel).sum()),
+                             steady_irregular=int(steady.sum()), chaotic_state=int(chaotic.sum()),
+                             unsettled=int(unsettled(sel).sum()),
                              transient_min=float(q[0]), transient_q25=float(q[1]), transient_median=float(q[2]),
                              transient_q75=float(q[3]), transient_max=float(q[4]),
                              residual_median=float(np.nanmedian(sel["settle_residual"].values[ok]))

@@ -225,6 +225,11 @@ SWEEP_VARIABLES = {
     "decay_time": Variable(("rpm",), "s", "decay time of the least-damped mode of the linearised engine at this speed "
                                           "(inf: an undamped mode, -inf: a growing one)"),
     "lag_revolutions": Variable(("rpm",), "1", "revolutions between the two windows the steady-state test compared"),
+    "lyapunov_exponent": Variable(("rpm",), "1/s", "the chaos test: largest Lyapunov exponent of the state at this "
+                                                   "speed (NaN: not tested; tested where the decay time leaves the "
+                                                   "stationarity test no verdict before the cap)"),
+    "lyapunov_standard_error": Variable(("rpm",), "1/s", "the chaos test: standard error of the exponent (its "
+                                                         "windows' means)"),
     "time_step": Variable(("rpm",), "s", "integration time step used (steps_per_revolution, capped at max_time_step)"),
     "diverged": Variable(("rpm",), None, "the integration diverged at this speed (see attrs divergence_messages)"),
     "newton_per_step": Variable(("rpm",), "1", "Newton iterations per time step"),
@@ -240,7 +245,7 @@ WORK_COUNTS = ("steps", "newton_updates", "link_evaluations", "factorizations")
 
 #: the steady-state test's values per speed (:class:`rotorstudy.solver.simulate.Settling`)
 SETTLING_VARIABLES = ("settled", "verdict", "transient_revolutions", "settle_residual", "settle_statistics_residual",
-                      "decay_time", "lag_revolutions", "time_step")
+                      "decay_time", "lag_revolutions", "time_step", "lyapunov_exponent", "lyapunov_standard_error")
 
 #: the variables of a sweep chunk that carry its final state to the next chunk (not gathered)
 FINAL_STATE_VARS = ("final_q", "final_v", "final_a", "final_angles")

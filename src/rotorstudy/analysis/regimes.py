@@ -31,8 +31,9 @@ REGIMES = ("period-1", "period-2", "period-3", "period-4", "period-5", "period-6
 #: the verdicts of the steady-state test (rotorstudy.solver.simulate.run_operating_point), in the
 #: order of their codes in a dataset: the motion repeats to the tolerance; it does not, but its
 #: statistics are stationary (irregular motion, or a periodic one with an irregular part above the
-#: tolerance); neither before the transient's cap
-VERDICTS = ("settled", "steady_irregular", "unsettled")
+#: tolerance); neither before the transient's cap; the state's largest Lyapunov exponent is
+#: positive beyond its errors (the chaos test, where the stationarity test has no time before the cap)
+VERDICTS = ("settled", "steady_irregular", "unsettled", "chaotic_state")
 
 
 def poincare_period(points: np.ndarray, scale: float, rel_tol: float = 0.02, n_max: int = 8, stride: int = 1):

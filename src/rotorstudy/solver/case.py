@@ -67,6 +67,17 @@ class IntegrationOptions:
         An SFD eccentricity ratio at or above this stops the run (the ring reached its clearance).
     bound_factor : float
         A link displacement beyond this times its clearance or gap stops the run.
+    chaos_test_revolutions : float
+        The chaos test (:func:`rotorstudy.solver.simulate.run_operating_point`) at a speed whose
+        decay time leaves the stationarity test no verdict before the cap: the largest
+        Lyapunov exponent of the state over this many revolutions (0: never tested).
+    chaos_test_after_revolutions : float
+        Revolutions integrated at the speed before the chaos test starts (at least
+        ``min_transient_revolutions``).
+    chaos_test_windows : int
+        Windows the exponent is averaged over (its standard error is theirs).
+    chaos_test_sigmas : float
+        The state is chaotic when the exponent exceeds this many standard errors.
     """
 
     steps_per_revolution: int = 256
@@ -83,6 +94,10 @@ class IntegrationOptions:
     newton_max: int = 30
     sfd_eps_limit: float = 0.995
     bound_factor: float = 1000.0
+    chaos_test_revolutions: float = 32.0
+    chaos_test_after_revolutions: float = 64.0
+    chaos_test_windows: int = 8
+    chaos_test_sigmas: float = 3.0
 
     def __post_init__(self):
         for f in fields(self):
@@ -190,6 +205,10 @@ CASE_SCHEMA = {
                 "newton_max": {"type": "integer", "minimum": 1, "maximum": 1000},
                 "sfd_eps_limit": {"type": "number", "exclusiveMinimum": 0, "exclusiveMaximum": 1},
                 "bound_factor": _POSITIVE,
+                "chaos_test_revolutions": {"type": "number", "minimum": 0, "maximum": 20000},
+                "chaos_test_after_revolutions": {"type": "number", "minimum": 0, "maximum": 20000},
+                "chaos_test_windows": {"type": "integer", "minimum": 2, "maximum": 1000},
+                "chaos_test_sigmas": {"type": "number", "exclusiveMinimum": 0, "maximum": 100},
             },
         },
         "record_nodes": {"type": "array", "items": {"type": "integer", "minimum": 1}, "minItems": 1},

@@ -38,14 +38,17 @@ class LyapunovEstimate:
 
 
 def largest_lyapunov_exponent(system, state: State, revolutions: float, windows: int = 8,
-                              renormalise_steps: int = 16, newton_tol: float = 1e-13, seed: int = 0) -> LyapunovEstimate:
+                              renormalise_steps: int = 16, newton_tol: float = 1e-13, seed: int = 0,
+                              rec_dofs=None, on_run=None) -> LyapunovEstimate:
     """The largest Lyapunov exponent of ``system`` along the run from ``state`` (advanced in
     place) over ``revolutions`` revolutions of the reference spool, in ``windows`` windows.
 
     The tangent vector starts as a seeded random displacement and velocity scaled alike
     (displacements in m, velocities in m/s over the reference spool's angular speed), with the
     consistent acceleration's tangent; it is renormalised every ``renormalise_steps`` steps, in
-    the same scaled norm of ``(dq, dv)``.
+    the same scaled norm of ``(dq, dv)``. ``rec_dofs`` are recorded as :func:`advance` records
+    them, and each of its runs (an :class:`~.simulate.Advanced`) is handed to ``on_run``: the
+    run is part of a longer one that keeps its samples and its work.
     """
     n = system.n
     omega = system.reference_omega
@@ -67,7 +70,9 @@ def largest_lyapunov_exponent(system, state: State, revolutions: float, windows:
         done = 0
         while done < per_window:
             k = min(renormalise_steps, per_window - done)
-            advance(system, state, k, newton_tol=newton_tol, tangent=(dq, dv, da))
+            run = advance(system, state, k, rec_dofs, newton_tol=newton_tol, tangent=(dq, dv, da))
+            if on_run is not None:
+                on_run(run)
             g = norm()
             logs += np.log(g)
             dq, dv, da = dq / g, dv / g, da / g

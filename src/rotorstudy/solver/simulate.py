@@ -27,6 +27,21 @@ Settling (:func:`run_operating_point`)
     or *unsettled* (the cap ``max_transient_revolutions`` reached first): it
     is recorded and classified like any other, and marked.
 
+Chaos test
+    Where the decay time is so long that the stationarity test could give its
+    verdict only after the cap (its first chance is two decay times after the
+    first test), the run would otherwise go to the cap. There the largest
+    Lyapunov exponent of the state is measured with the exact tangent, after
+    ``chaos_test_after_revolutions`` at the speed and over
+    ``chaos_test_revolutions`` (:mod:`.lyapunov`); the verdict is
+    *chaotic_state* when it is positive beyond ``chaos_test_sigmas`` standard
+    errors and the recorded nodes do not repeat over whole forcing periods to
+    the tolerance, and the record is the whole record after the test's start.
+    A slow transient cannot pass it: a motion decaying towards a stable
+    periodic or quasi-periodic one has a negative or zero exponent, however
+    slowly it decays. Otherwise the run goes on as without the test (the
+    exponent and its error are kept per speed either way).
+
 Record
     The last ``max(record_revolutions, record_forcing_periods * T_F)``
     revolutions, ``T_F`` the forcing period
@@ -79,13 +94,17 @@ class Settling:
     forcing_period_revolutions: float  # NaN if the forcing has no period within reach
     time_step: float = float("nan")  # s, the step actually used
     steps_per_revolution: int = 0  # of the reference spool, the step actually used (after max_time_step)
+    lyapunov_exponent: float = float("nan")  # 1/s, of the chaos test (NaN: not tested at this speed)
+    lyapunov_standard_error: float = float("nan")  # 1/s, its windows' standard error
 
     def describe(self) -> str:
         """The verdict in words, for messages."""
         return {"settled": f"settled (repeats to {self.residual:.2g} of the peak-to-peak)",
                 "steady_irregular": f"steady but irregular (statistics stationary; residuals {self.residual:.2g} / "
                                     f"{self.statistics_residual:.2g} of the peak-to-peak stay above the tolerance)",
-                "unsettled": "NOT settled (transient cap reached; the record is marked)"}[self.verdict]
+                "unsettled": "NOT settled (transient cap reached; the record is marked)",
+                "chaotic_state": f"chaotic state (largest Lyapunov exponent {self.lyapunov_exponent:.3g} +- "
+                           f"{self.lyapunov_standard_error:.2g} 1/s, positive beyond the test's errors)"}[self.verdict]
 
     @property
     def settled(self) -> bool:
@@ -304,6 +323,13 @@ class _Plan:
     max_transient: int
     lag_unit: int  # the lag is a whole number of these (steps)
     settling: Settling
+    chaos_start: int = -1  # steps at the speed when the chaos test starts (-1: no test at this speed)
+
+    @property
+    def first(self) -> int:
+        """Recorded steps before the first steady-state test: its two windows a lag apart, and
+        the record."""
+        return max(self.record, self.lag + self.window)
 
     def lag_at(self, done: int) -> int:
         """The lag of a test after ``done`` steps at this speed: the planned one, grown to
@@ -377,7 +403,7 @@ def settling_plan(system: System, max_transient_revolutions=None, decay_time=Non
     lag = lag_unit * np.ceil(max(record - window, tau_revs, 1.0) / lag_unit - 1e-9)
     steps = lambda revs: int(round(revs * n_rev))  # noqa: E731
     check = max(1, steps(window) // 3)
-    return _Plan(window=steps(window), lag=steps(lag), record=steps(record), check=check,
+    plan = _Plan(window=steps(window), lag=steps(lag), record=steps(record), check=check,
                  decay=max(check, steps(tau_revs)),
                  min_transient=steps(float(integ.min_transient_revolutions)), max_transient=steps(max_tr),
                  lag_unit=max(1, steps(lag_unit)),
@@ -385,6 +411,14 @@ def settling_plan(system: System, max_transient_revolutions=None, decay_time=Non
                                    statistics_residual=float("nan"), decay_time=float(tau), lag_revolutions=float(lag),
                                    window_revolutions=float(window), forcing_period_revolutions=t_f,
                                    time_step=float(system.dt), steps_per_revolution=int(n_rev)))
+    # the chaos test, where the stationarity test cannot end the run before the cap: its first
+    # possible steady_irregular verdict is two horizons (decay times) after the first test
+    start = max(plan.min_transient, steps(float(integ.chaos_test_after_revolutions)))
+    cap = plan.max_transient + plan.record
+    if (float(integ.chaos_test_revolutions) > 0 and plan.min_transient + plan.first + 2 * plan.decay > cap
+            and start + steps(float(integ.chaos_test_revolutions)) + plan.record <= cap):
+        plan.chaos_start = start
+    return plan
 
 
 def _window_levels(q: np.ndarray, n_nodes: int) -> np.ndarray:
@@ -524,7 +558,9 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
     motion that does not repeat (quasi-periodic, chaotic) or repeats with a
     small irregular part, such as the outer rings rattling inside a 1 um
     bearing clearance, whose level the residual then reports. *Unsettled*
-    when neither comes before the cap.
+    when neither comes before the cap. *Chaotic_state* where the decay time
+    leaves the stationarity test no verdict before the cap and the chaos test
+    (module docstring) finds the state's largest Lyapunov exponent positive.
 
     Parameters
     ----------
@@ -555,7 +591,6 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
     state = start_state(system) if state is None else state
     plan = settling_plan(system, max_transient_revolutions, decay_time)
     dofs = [(nd, d) for nd in nodes for d in ("x", "y")]
-    first = max(plan.record, plan.lag + plan.window)  # samples before the first test
     hist = _History(max(plan.record, plan.max_lag + plan.window), len(dofs))
     newton_total = 0.0
     done = 0
@@ -578,8 +613,19 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
     lag = plan.lag
     verdict = "unsettled"
     recorded = 0
-    while True:
-        n = first if recorded == 0 else plan.check
+    s = plan.settling
+    if plan.chaos_start >= 0:
+        recorded, newton, lyap = _chaos_test(system, state, plan, done, dofs, hist, count)
+        done += recorded
+        newton_total += newton
+        s.lyapunov_exponent, s.lyapunov_standard_error = lyap.exponent, lyap.standard_error
+        if progress is not None:
+            progress((done - plan.record) / system.steps_per_revolution,
+                     plan.max_transient / system.steps_per_revolution, float("nan"), float("nan"))
+        if lyap.positive(float(integ.chaos_test_sigmas)) and _nodes_do_not_repeat(hist, plan, len(nodes), tol):
+            verdict = "chaotic_state"
+    while verdict != "chaotic_state":
+        n = plan.first - recorded if recorded < plan.first else plan.check
         rec_q, rec_v, newton, _, rec_eps, *_ = count(advance(system, state, n, dofs))
         newton_total += newton * n
         done += n
@@ -601,13 +647,56 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
             break
         if transient >= plan.max_transient:
             break
-    s = plan.settling
     s.verdict = verdict
     s.transient_revolutions = (done - plan.record) / system.steps_per_revolution
     s.residual = residual
     s.statistics_residual = stat_residual
     s.lag_revolutions = lag / system.steps_per_revolution
     return _steady_record(system, state, hist, plan.record, dofs, s, newton_total / max(done, 1), work), state
+
+
+def _chaos_test(system: System, state: State, plan: _Plan, done: int, dofs: list, hist: _History, count) -> tuple:
+    """The chaos test of :func:`run_operating_point` from ``done`` steps at the speed: on to
+    ``plan.chaos_start``, then the largest Lyapunov exponent of the state over the case's
+    ``chaos_test_revolutions`` (:func:`~.lyapunov.largest_lyapunov_exponent`); when it is
+    positive beyond ``chaos_test_sigmas`` standard errors, on until a whole record lies after
+    the test's start (the record of a chaotic speed). Every step is recorded into ``hist`` and
+    its work counted (``count``). Returns ``(steps, Newton updates, LyapunovEstimate)``."""
+    from .lyapunov import largest_lyapunov_exponent
+
+    integ = system.case.integration
+    taken = [0, 0]
+
+    def keep(run: Advanced) -> None:
+        count(run)
+        hist.append(run.rec_q, run.rec_v, run.rec_eps)
+        taken[0] += run.work["steps"]
+        taken[1] += run.work["newton_updates"]
+
+    if plan.chaos_start > done:
+        keep(advance(system, state, plan.chaos_start - done, dofs))
+    # renormalised once a revolution: a run of the kernel per renormalisation costs its start-up,
+    # and at 1e5 1/s a revolution's growth is still far from overflow
+    lyap = largest_lyapunov_exponent(system, state, float(integ.chaos_test_revolutions),
+                                     windows=int(integ.chaos_test_windows),
+                                     renormalise_steps=system.steps_per_revolution, rec_dofs=dofs, on_run=keep)
+    rest = plan.chaos_start + plan.record - (done + taken[0])
+    tol = float(integ.settle_tolerance)
+    if lyap.positive(float(integ.chaos_test_sigmas)) and _nodes_do_not_repeat(hist, plan, len(dofs) // 2, tol) \
+            and rest > 0:
+        keep(advance(system, state, rest, dofs))
+    return taken[0], taken[1], lyap
+
+
+def _nodes_do_not_repeat(hist: _History, plan: _Plan, n_nodes: int, tol: float) -> bool:
+    """Whether the recorded nodes' last window differs from the one a lag unit (whole forcing
+    periods) earlier by more than the tolerance: a state whose exponent is positive while its
+    nodes repeat (the outer rings rattling under a periodic rotor) is left to the steady-state
+    test. False when the history is shorter than a lag unit and a window."""
+    if hist.n < plan.lag_unit + plan.window:
+        return False
+    orbit, _ = settle_residuals(hist.last(plan.lag_unit + plan.window)[0], plan.window, plan.lag_unit, n_nodes)
+    return orbit > tol
 
 
 def _verdict(tests: list, done: int, orbit: float, stats: float, level, plan: _Plan, tol: float):

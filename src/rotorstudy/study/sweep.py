@@ -125,7 +125,9 @@ class ProgressLines:
     def __call__(self, i, rpm, regime, settling, seconds):
         elapsed = time.perf_counter() - self.t0
         left = elapsed / (i + 1) * (self.n - i - 1)
-        how = {"settled": "settled", "steady_irregular": "steady, irregular"}.get(settling.verdict, "NOT settled (cap)")
+        how = {"settled": "settled", "steady_irregular": "steady, irregular",
+               "chaotic_state": f"chaotic state (Lyapunov {settling.lyapunov_exponent:.0f} +- "
+                                f"{settling.lyapunov_standard_error:.0f} 1/s)"}.get(settling.verdict, "NOT settled (cap)")
         print(f"[{i + 1}/{self.n}] {rpm:8.1f} rpm: {regime}, {how} after {settling.transient_revolutions:.0f} "
               f"revolutions, {seconds:.1f} s; elapsed {elapsed:.0f} s, about {left:.0f} s left",
               file=self.out, flush=True)
@@ -270,7 +272,9 @@ class _ChunkResults:
         v["time_step"][i] = st.time_step
         for key, attr in (("settled", "settled"), ("transient_revolutions", "transient_revolutions"),
                           ("settle_residual", "residual"), ("settle_statistics_residual", "statistics_residual"),
-                          ("decay_time", "decay_time"), ("lag_revolutions", "lag_revolutions")):
+                          ("decay_time", "decay_time"), ("lag_revolutions", "lag_revolutions"),
+                          ("lyapunov_exponent", "lyapunov_exponent"),
+                          ("lyapunov_standard_error", "lyapunov_standard_error")):
             v[key][i] = float(getattr(st, attr))
         for lab, arr in section_samples(system, rec, max(a.shape[1] for a in self.sections.values())).items():
             k = self.sections[lab].shape[1]
