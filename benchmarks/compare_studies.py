@@ -5,7 +5,8 @@ far the settled peak-to-peak differs (for instance the full model against the re
 
 RESULTS_A and RESULTS_B are ``results/`` folders of two finished studies (their
 ``sweeps/<study>.nc``). Per study and over all: the share of (speed, recorded node) pairs in the
-same class (periodic, quasi-periodic, chaotic, diverged), and, over the speeds both runs settled
+same class (periodic, quasi-periodic, chaotic, diverged), the same over the speeds RESULTS_A
+settled, and, over the speeds both runs settled
 as periodic at every recorded node, the median, 90th percentile and share within 0.5 % of the
 relative peak-to-peak difference (y). Prints a table, writes JSON.
 """
@@ -39,8 +40,10 @@ def compare_sweeps(a: xr.Dataset, b: xr.Dataset) -> dict:
     pa = a["peak_to_peak"].sel(direction="y").values
     pb = b["peak_to_peak"].sel(direction="y").values
     err = (np.abs(pb - pa) / pa)[periodic].ravel()
-    return dict(pairs=int(cls_a.size), same_class=int((cls_a == cls_b).sum()), settled_periodic_speeds=int(periodic.sum()),
-                ptp_differences=err.tolist())
+    settled_a = a["settled"].values == 1  # the speeds the first run settled (the issue's criterion)
+    return dict(pairs=int(cls_a.size), same_class=int((cls_a == cls_b).sum()),
+                settled_pairs=int(cls_a[settled_a].size), settled_same_class=int((cls_a == cls_b)[settled_a].sum()),
+                settled_periodic_speeds=int(periodic.sum()), ptp_differences=err.tolist())
 
 
 def summary(err) -> dict:
@@ -57,8 +60,8 @@ def main():
     ap.add_argument("b", type=Path)
     ap.add_argument("-o", "--output", default=str(ROOT / "results" / "benchmarks" / "compare_studies.json"))
     args = ap.parse_args()
-    rows, pairs, same, errs = [], 0, 0, []
-    print(f"{'study':<34} {'same class':>10} {'periodic':>8} {'median':>7} {'p90':>6} {'<0.5%':>6}")
+    rows, pairs, same, errs, spairs, ssame = [], 0, 0, [], 0, 0
+    print(f"{'study':<34} {'same class':>10} {'of settled':>10} {'periodic':>8} {'median':>7} {'p90':>6} {'<0.5%':>6}")
     for path in sorted((args.a / "sweeps").glob("*.nc")):
         other = args.b / "sweeps" / path.name
         if not other.exists():
@@ -67,11 +70,15 @@ def main():
         s = summary(r["ptp_differences"])
         rows.append(dict(study=path.stem, **{k: v for k, v in r.items() if k != "ptp_differences"}, **s))
         pairs, same, errs = pairs + r["pairs"], same + r["same_class"], errs + r["ptp_differences"]
-        print(f"{path.stem:<34} {100 * r['same_class'] / r['pairs']:>9.1f}% {r['settled_periodic_speeds']:>8d} "
+        spairs, ssame = spairs + r["settled_pairs"], ssame + r["settled_same_class"]
+        print(f"{path.stem:<34} {100 * r['same_class'] / r['pairs']:>9.1f}% "
+              f"{100 * r['settled_same_class'] / max(r['settled_pairs'], 1):>9.1f}% {r['settled_periodic_speeds']:>8d} "
               f"{s['median_percent']:>6.2f}% {s['p90_percent']:>5.2f}% {s['within_half_percent']:>5.0f}%")
-    total = dict(pairs=pairs, same_class_percent=100 * same / max(pairs, 1), **summary(errs))
+    total = dict(pairs=pairs, same_class_percent=100 * same / max(pairs, 1), settled_pairs=spairs,
+                 settled_same_class_percent=100 * ssame / max(spairs, 1), **summary(errs))
     n_periodic = sum(r["settled_periodic_speeds"] for r in rows)
-    print(f"{'all':<34} {total['same_class_percent']:>9.1f}% {n_periodic:>8d} {total['median_percent']:>6.2f}% "
+    print(f"{'all':<34} {total['same_class_percent']:>9.1f}% {total['settled_same_class_percent']:>9.1f}% "
+          f"{n_periodic:>8d} {total['median_percent']:>6.2f}% "
           f"{total['p90_percent']:>5.2f}% {total['within_half_percent']:>5.0f}%")
     write_json(dict(a=str(args.a), b=str(args.b), cpu_model=cpu_model(), studies=rows, all=total), args.output)
 

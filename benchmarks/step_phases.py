@@ -125,7 +125,102 @@ def phases(reduced: bool, rpm: float, calls: int) -> dict:
     table = {k: {"us_per_call": t / calls * 1e6, "per_step": c, "us_per_step": t / calls * 1e6 * c} for k, (t, c) in rows.items()}
     return dict(model="reduced" if reduced else "full", dofs=int(n), link_coordinates=int(m2), rpm=rpm,
                 measured_step_us=step_us, phases=table, per_step=per_step,
-                sum_of_phases_us=sum(v["us_per_step"] for v in table.values()))
+                sum_of_phases_us=sum(v["us_per_step"] for v in table.values()),
+                floor=step_floor(s, per_step, r, phase))
+
+
+def step_work(system, per_step: dict, r, phase) -> dict:
+    """The arithmetic (flops, a multiply-add counting 2) and the bytes of matrices read by one
+    step of ``system``, phase by phase, at the per-step counts of ``per_step`` (link evaluations,
+    Newton updates, factorizations) and with the rolling elements in contact at the link
+    coordinates ``r`` (first elements' directions ``phase``). What any implementation of this
+    scheme must do: the dense products over their nonzeros, the links' contact laws, the Newton
+    solves on the link coordinates; loop overhead, branches and the predictor's bookkeeping are
+    not counted."""
+    from rotorstudy.forces import bearing, rub, sfd
+
+    sa, L = system.step_arrays, system.links
+    n, m2 = system.n, len(sa["dof_a"])
+    ev, up, fa = per_step["link_evaluations"], per_step["newton_updates"], per_step["factorizations"]
+    blocks = np.diff(sa["blk_start"])
+    dense = int(np.sum(blocks**2))
+    if sa["blk_hist"].shape[0]:
+        linear = dict(flops=4 * dense + 6 * n, bytes=16 * dense)  # two dense block products
+    else:
+        nnz = len(sa["h_idx"])
+        linear = dict(flops=4 * nnz + 2 * dense, bytes=12 * nnz + 8 * dense)  # sparse history + block solve
+    ranges = sa["p_ranges"]
+    p_nnz = int(np.sum(ranges[:, 1] - ranges[:, 0] + ranges[:, 3] - ranges[:, 2]))
+    contact = elements = 0
+    for l in range(L.n):
+        if L.kinds[l] == bearing.KIND:
+            p = L.params[l]
+            k = int(p[bearing.N_ROLLING])
+            c0, s0 = phase[l]
+            x, y = r[2 * l], r[2 * l + 1]
+            d = (c0 * x + s0 * y) * L.dirs[l, :k, 0] + (c0 * y - s0 * x) * L.dirs[l, :k, 1] - p[bearing.CLEARANCE]
+            elements += k
+            contact += int(np.sum(d > 0))
+    n_sfd = int(np.sum(L.kinds == sfd.KIND))
+    n_rub = int(np.sum(L.kinds == rub.KIND))
+    # per evaluation: 4 flops an element's deflection, 12 and a root a contact's load and
+    # stiffness, about 60 a film (half-film integrals, one atan), the residual r - r_lin - S g
+    link = dict(flops=4 * elements + 13 * contact + 60 * n_sfd + 200 * n_rub + 2 * m2 * m2,
+                bytes=8 * m2 * m2)
+    return {
+        "linear response": {"flops": linear["flops"], "bytes": linear["bytes"]},
+        "P g (link columns)": {"flops": 2 * p_nnz + 3 * n, "bytes": 8 * p_nnz},
+        "link forces and residual": {"flops": ev * link["flops"], "bytes": ev * link["bytes"]},
+        "Newton updates": {"flops": up * 2 * m2 * m2, "bytes": up * 8 * m2 * m2},
+        "Newton matrix and LU": {"flops": fa * (2 * m2**3 / 3 + 8 * m2 * m2), "bytes": fa * 16 * m2 * m2},
+        "in contact": {"elements": elements, "contacts": contact},
+    }
+
+
+@njit(fastmath=True)
+def _dot_rate(x, y, repeats):
+    acc = 0.0
+    for _ in range(repeats):
+        for i in range(x.shape[0]):
+            acc += x[i] * y[i]
+        x[0] += acc * 1e-300
+    return acc
+
+
+@njit(fastmath=True)
+def _read_rate(x, repeats):
+    acc = 0.0
+    for _ in range(repeats):
+        for i in range(x.shape[0]):
+            acc += x[i]
+        x[0] += acc * 1e-300
+    return acc
+
+
+def machine_rates() -> dict:
+    """This core's dense rates: multiply-adds of a dot product held in L1 (GFLOP/s) and the
+    sum of an array held in L2 (GB/s, 256 KiB), vectorized (fastmath), the best of three
+    medians of 5."""
+    x, y = np.random.default_rng(0).random(1024), np.random.default_rng(1).random(1024)
+    big = np.random.default_rng(2).random(32768)
+    _dot_rate(x, y, 1)
+    _read_rate(big, 1)
+    t = min(_timed(_dot_rate, x, y, 20000) for _ in range(3))  # the best: a peak rate
+    t2 = min(_timed(_read_rate, big, 500) for _ in range(3))
+    return dict(l1_dot_gflops=2 * 1024 * 20000 / t / 1e9, l2_read_gbs=8 * 32768 * 500 / t2 / 1e9)
+
+
+def step_floor(system, per_step: dict, r, phase) -> dict:
+    """:func:`step_work` with the time it needs at :func:`machine_rates`: each phase at the
+    larger of its flops at the L1 multiply-add rate and its bytes at the L2 read rate."""
+    work = step_work(system, per_step, r, phase)
+    rates = machine_rates()
+    phases = {k: v for k, v in work.items() if "flops" in v}
+    for v in phases.values():
+        v["floor_us"] = max(v["flops"] / rates["l1_dot_gflops"] / 1e3, v["bytes"] / rates["l2_read_gbs"] / 1e3)
+    return dict(rates=rates, phases=phases, contact=work["in contact"],
+                flops=sum(v["flops"] for v in phases.values()), bytes=sum(v["bytes"] for v in phases.values()),
+                floor_us=sum(v["floor_us"] for v in phases.values()))
 
 
 def main(argv=None) -> int:
@@ -146,6 +241,14 @@ def main(argv=None) -> int:
             print(f"{k:<44} {v['us_per_call']:>12.3f} {v['per_step']:>9.2f} {v['us_per_step']:>12.3f}")
         print(f"{'sum (predictor, update: not timed)':<44} {'':>12} {'':>9} {m['sum_of_phases_us']:>12.3f}")
         print(f"{'measured step':<44} {'':>12} {'':>9} {m['measured_step_us']:>12.3f}")
+        fl = m["floor"]
+        print(f"\nthe step's floor ({fl['rates']['l1_dot_gflops']:.1f} GFLOP/s multiply-adds in L1, "
+              f"{fl['rates']['l2_read_gbs']:.1f} GB/s read from L2; {fl['contact']['contacts']} of "
+              f"{fl['contact']['elements']} rolling elements in contact)")
+        print(f"{'phase':<44} {'flops':>12} {'bytes':>9} {'floor us':>12}")
+        for k, v in fl["phases"].items():
+            print(f"{k:<44} {v['flops']:>12.0f} {v['bytes']:>9.0f} {v['floor_us']:>12.3f}")
+        print(f"{'floor of the step':<44} {fl['flops']:>12.0f} {fl['bytes']:>9.0f} {fl['floor_us']:>12.3f}")
     out = Path(args.json)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(res, indent=2))

@@ -250,3 +250,29 @@ def test_an_sfd_case_reaches_its_speed_on_the_run_up_branch(rig):
     up, static = vibration_amplitude(ds, 2, "run_up"), vibration_amplitude(ds, 2, "static")
     assert abs(up / 2 - high) < 0.01 * high and abs(static / 2 - low) < 0.01 * low
     assert "run-up" in ds.attrs["start"]
+
+
+def test_run_ups_that_begin_alike_run_their_common_speeds_once_and_reach_what_each_reaches_alone(rig, monkeypatch):
+    """The SFD study's two evaluation speeds are reached by run-ups whose paths begin with the
+    same speeds: run together (``run_ups``, ``sfd_cases``), each ends in bitwise the state and the
+    record it reaches run alone, and the common speeds are integrated once (5 speeds run
+    instead of 3 + 4)."""
+    import rotorstudy.study.sweep as sweep
+    from rotorstudy.study.sfd import sfd_case, sfd_cases
+
+    runs = []
+    real = sweep.run_operating_point
+    monkeypatch.setattr(sweep, "run_operating_point", lambda system, *a, **k: runs.append(system.rpm) or real(system, *a, **k))
+    case = _case(rig)
+    ramps = {"low": [7200.0, 7800.0], "high": [7200.0, 7800.0, 8400.0]}
+    together = sweep.run_ups(case, {"low": ramps["low"] + [8000.0], "high": ramps["high"] + [9000.0]}, "jump/ups")
+    assert len(runs) == 5
+    for key, rpm in (("low", 8000.0), ("high", 9000.0)):
+        _, _, alone = sweep.run_up_operating_point(case, rpm, ramps[key], "jump/up")
+        rec = together[key][1]
+        assert np.array_equal(rec.q, alone.q) and np.array_equal(rec.t, alone.t)
+    assert len(runs) == 5 + 3 + 4
+    ds = sfd_cases(case, {"low": (8000.0, ramps["low"], None), "high": (9000.0, ramps["high"], None)}, "jump/sfd")
+    one = sfd_case(case, 9000.0, ramps["high"], "jump/sfd")
+    assert np.array_equal(ds["high"]["peak_to_peak"].values, one["peak_to_peak"].values)
+    assert np.array_equal(ds["high"]["static_peak_to_peak"].values, one["static_peak_to_peak"].values)

@@ -70,9 +70,11 @@ def test_jobs_that_lead_the_most_expected_work_start_first(tmp_path):
     assert proc.returncode == 0, proc.stderr[-3000:]
     prio, job = {}, None
     for line in (proc.stdout + proc.stderr).splitlines():
-        if line.strip().startswith("wildcards:"):
+        if line.startswith("rule "):  # a job's lines start here (one without wildcards has no key)
+            job = None
+        elif line.strip().startswith("wildcards:"):
             job = line.split(":", 1)[1].strip()
-        elif line.strip().startswith("priority:"):
+        elif line.strip().startswith("priority:") and job is not None:
             prio[job] = int(line.split(":")[1])
     assert prio["study=norub, branch=up, chunk=0"] == 150 and prio["study=norub, branch=up, chunk=1"] == 50
     assert prio["study=rub, branch=up, chunk=0"] == 410  # it unlocks the longest chunk

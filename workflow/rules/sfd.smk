@@ -3,17 +3,13 @@
 SFD_SPEEDS = ["resonance", "paper"]
 
 
-def _sfd_cases_seconds(target, speed):
-    return expected_seconds(f"sfd_cases/{target}/{speed}", len(sfd_variant_names()))
-
-
-def sfd_cases_priority(wc):
-    return int(round(_sfd_cases_seconds(wc.target, wc.speed)))
+def _sfd_cases_seconds(target):
+    return expected_seconds(f"sfd_cases/{target}", 2 * len(sfd_variant_names()))
 
 
 def sfd_resonance_priority(wc):
     """Its run-up and the SFD cases that wait for the speed it finds."""
-    return int(round(expected_seconds(f"sfd_resonance/{wc.target}", 20) + _sfd_cases_seconds(wc.target, "resonance")))
+    return int(round(expected_seconds(f"sfd_resonance/{wc.target}", 20) + _sfd_cases_seconds(wc.target)))
 
 
 rule sfd_resonance:
@@ -37,26 +33,27 @@ rule sfd_resonance:
 
 
 rule sfd_cases:
-    # the variants of one target at one evaluation speed in one job (a job's start-up costs
-    # about as much as one SFD run)
+    # the variants of one target at both evaluation speeds in one job: each variant's run-ups to
+    # the two speeds share the speeds their paths begin with (study.sfd.sfd_cases), and a job's
+    # start-up costs about as much as one SFD run
     input:
         engine=ENGINE,
         code=code("sfd_cases"),
-        resonance=lambda wc: [f"{RES}/sfd/{wc.target}/resonance.nc"] if wc.speed == "resonance" else [],
+        resonance=f"{RES}/sfd/{{target}}/resonance.nc",
     output:
-        [f"{RES}/sfd/{{target}}/{{speed}}/{v}.nc" for v in sfd_variant_names()],
+        [f"{RES}/sfd/{{target}}/{speed}/{v}.nc" for speed in SFD_SPEEDS for v in sfd_variant_names()],
     wildcard_constraints:
         target="|".join(config["sfd"]["targets"]),
-        speed="|".join(SFD_SPEEDS),
-    priority: sfd_cases_priority
+    priority: lambda wc: int(round(_sfd_cases_seconds(wc.target)))
     params:
         cases={v: sfd_case_dict(config, HERE, v) for v in sfd_variant_names()},
         target=lambda wc: config["sfd"]["targets"][wc.target],
+        speeds=SFD_SPEEDS,
         speed_ratio=config["defaults"].get("speed_ratio"),
     log:
-        f"{RES}/logs/sfd_cases/{{target}}/{{speed}}.log",
+        f"{RES}/logs/sfd_cases/{{target}}.log",
     benchmark:
-        f"{RES}/benchmarks/snakemake/sfd_cases/{{target}}/{{speed}}.tsv"
+        f"{RES}/benchmarks/snakemake/sfd_cases/{{target}}.tsv"
     script:
         "../scripts/sfd_cases.py"
 

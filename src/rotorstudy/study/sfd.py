@@ -15,7 +15,7 @@ from ..engine.kinematics import RPM, spool_speeds
 from ..engine.model import load_engine
 from ..io import order_amplitude, without_final_state, write_csv
 from ..solver import case_from_dict
-from .sweep import operating_point, run_up_operating_point, sweep_chunk
+from .sweep import operating_point, run_up_dataset, run_ups, sweep_chunk
 
 def sfd_evaluation_rpm(target: dict, speed_ratio, engine_path, speed: str, resonance=None) -> tuple:
     """Reference-spool rpm at which an SFD target is evaluated, and a sentence saying where it comes from.
@@ -99,14 +99,28 @@ def sfd_case(case, rpm: float, ramp_rpms, name: str, extra_attrs: dict | None = 
     run-up through ``ramp_rpms`` (:func:`run_up_operating_point`, the dataset itself) and the one
     started at ``rpm`` from the static equilibrium (``static_*`` variables and attributes). Where
     the two responses coexist they differ; elsewhere they are the same state."""
-    ds, _, _ = run_up_operating_point(case, rpm, ramp_rpms, name, extra_attrs)
-    static, _, record = operating_point(case, rpm, name)
-    ds["static_peak_to_peak"] = static["peak_to_peak"].assign_attrs(
-        long_name="steady peak-to-peak displacement, started at this speed from the static equilibrium")
-    ds["static_spectrum"] = (static["spectrum"].dims, static["spectrum"].values, dict(
-        static["spectrum"].attrs, long_name="amplitude spectrum, started at this speed from the static equilibrium"))
-    ds.attrs["static_settling_verdict"] = record.settling.verdict
-    return ds
+    return sfd_cases(case, {"at": (rpm, ramp_rpms, extra_attrs)}, name)["at"]
+
+
+def sfd_cases(case, evaluations: dict, name: str) -> dict:
+    """:func:`sfd_case` of one variant at several evaluation speeds, ``evaluations[key] = (rpm,
+    ramp_rpms, extra_attrs)``: the run-ups share the speeds their paths begin with
+    (:func:`run_ups`: the same states as run alone). Returns ``{key: dataset}``."""
+    if isinstance(case, dict):
+        case = case_from_dict(case, name)
+    reached = run_ups(case, {k: list(ramp) + [float(rpm)] for k, (rpm, ramp, _) in evaluations.items()}, name)
+    out = {}
+    for key, (rpm, ramp, extra) in evaluations.items():
+        system, record = reached[key]
+        ds = run_up_dataset(system, record, rpm, ramp, extra)
+        static, _, static_record = operating_point(case, rpm, name)
+        ds["static_peak_to_peak"] = static["peak_to_peak"].assign_attrs(
+            long_name="steady peak-to-peak displacement, started at this speed from the static equilibrium")
+        ds["static_spectrum"] = (static["spectrum"].dims, static["spectrum"].values, dict(
+            static["spectrum"].attrs, long_name="amplitude spectrum, started at this speed from the static equilibrium"))
+        ds.attrs["static_settling_verdict"] = static_record.settling.verdict
+        out[key] = ds
+    return out
 
 
 #: the starts an SFD case is evaluated from: the run-up (the tables' first columns) and the static

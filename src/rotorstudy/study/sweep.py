@@ -191,6 +191,36 @@ def operating_point(case, rpm: float, name: str = "case", extra_attrs: dict | No
     return ds, system, record
 
 
+def run_ups(case, paths: dict, name: str = "case") -> dict:
+    """Run-ups along several speed paths (reference rpm; ``paths[key]`` a list whose last speed
+    is the operating point), each from the static equilibrium at its first speed and settled at
+    every speed with every forcing phase continuous (:func:`run_up_operating_point`). Paths
+    that begin with the same speeds run them once and part where they differ: each one's
+    states are the ones it would reach alone (a continued speed starts from a copy,
+    :func:`~rotorstudy.solver.restart_state`). Returns ``{key: (system, record)}`` at each
+    path's last speed."""
+    if isinstance(case, dict):
+        case = case_from_dict(case, name)
+    engine = load_engine(case.engine_path, overrides=case.engine_overrides())
+    out = {}
+
+    def follow(keys, depth, system, state, record):
+        for k in keys:
+            if len(paths[k]) == depth:
+                out[k] = (system, record)
+        ahead = {}
+        for k in keys:
+            if len(paths[k]) > depth:
+                ahead.setdefault(float(paths[k][depth]), []).append(k)
+        for rpm, group in ahead.items():
+            at = build_system(case, rpm, engine=engine, like=system)
+            rec, end = run_operating_point(at, start_state(at) if state is None else restart_state(at, state))
+            follow(group, depth + 1, at, end, rec)
+
+    follow([k for k in paths if len(paths[k])], 0, None, None, None)
+    return out
+
+
 def run_up_operating_point(case, rpm: float, ramp_rpms, name: str = "case", extra_attrs: dict | None = None):
     """The operating point at ``rpm`` reached as a run-up reaches it: from the static equilibrium
     at ``ramp_rpms[0]``, settled at every speed of ``ramp_rpms`` and then at ``rpm``, with every
@@ -200,20 +230,19 @@ def run_up_operating_point(case, rpm: float, ramp_rpms, name: str = "case", extr
     Returns ``(dataset, system, record)`` as :func:`operating_point` does; the dataset's
     ``start`` attribute says how the speed was reached.
     """
-    if isinstance(case, dict):
-        case = case_from_dict(case, name)
-    engine = load_engine(case.engine_path, overrides=case.engine_overrides())
-    system = state = None
-    for r in list(ramp_rpms) + [float(rpm)]:
-        system = build_system(case, float(r), engine=engine, like=system)
-        state = start_state(system) if state is None else restart_state(system, state)
-        record, state = run_operating_point(system, state)
+    (system, record), = run_ups(case, {"up": list(ramp_rpms) + [float(rpm)]}, name).values()
+    return run_up_dataset(system, record, rpm, ramp_rpms, extra_attrs), system, record
+
+
+def run_up_dataset(system, record, rpm: float, ramp_rpms, extra_attrs: dict | None = None) -> xr.Dataset:
+    """The dataset of an operating point reached by a run-up through ``ramp_rpms``
+    (:func:`run_ups`), its ``start`` attribute saying how."""
     ds = operating_point_dataset(system, record)
     ramp = list(ramp_rpms)
     ds.attrs["start"] = (f"run-up: static equilibrium at {ramp[0]:g} rpm, then {len(ramp) - 1} more speeds up to "
                          f"{rpm:g} rpm, each settled, phases continuous" if ramp else "static equilibrium")
     ds.attrs.update(extra_attrs or {})
-    return ds, system, record
+    return ds
 
 
 class _ChunkResults:
