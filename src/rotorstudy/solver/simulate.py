@@ -615,14 +615,14 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
     recorded = 0
     s = plan.settling
     if plan.chaos_start >= 0:
-        recorded, newton, lyap = _chaos_test(system, state, plan, done, dofs, hist, count)
+        recorded, newton, lyap, chaotic = _chaos_test(system, state, plan, done, dofs, hist, count)
         done += recorded
         newton_total += newton
         s.lyapunov_exponent, s.lyapunov_standard_error = lyap.exponent, lyap.standard_error
         if progress is not None:
             progress((done - plan.record) / system.steps_per_revolution,
                      plan.max_transient / system.steps_per_revolution, float("nan"), float("nan"))
-        if lyap.positive(float(integ.chaos_test_sigmas)) and _nodes_do_not_repeat(hist, plan, len(nodes), tol):
+        if chaotic:
             verdict = "chaotic_state"
     while verdict != "chaotic_state":
         n = plan.first - recorded if recorded < plan.first else plan.check
@@ -661,7 +661,9 @@ def _chaos_test(system: System, state: State, plan: _Plan, done: int, dofs: list
     ``chaos_test_revolutions`` (:func:`~.lyapunov.largest_lyapunov_exponent`); when it is
     positive beyond ``chaos_test_sigmas`` standard errors, on until a whole record lies after
     the test's start (the record of a chaotic speed). Every step is recorded into ``hist`` and
-    its work counted (``count``). Returns ``(steps, Newton updates, LyapunovEstimate)``."""
+    its work counted (``count``). Chaotic when the exponent is positive so and the recorded
+    nodes do not repeat (:func:`_nodes_do_not_repeat`) at the test's end and again at the
+    record's. Returns ``(steps, Newton updates, LyapunovEstimate, chaotic)``."""
     from .lyapunov import largest_lyapunov_exponent
 
     integ = system.case.integration
@@ -682,10 +684,12 @@ def _chaos_test(system: System, state: State, plan: _Plan, done: int, dofs: list
                                      renormalise_steps=system.steps_per_revolution, rec_dofs=dofs, on_run=keep)
     rest = plan.chaos_start + plan.record - (done + taken[0])
     tol = float(integ.settle_tolerance)
-    if lyap.positive(float(integ.chaos_test_sigmas)) and _nodes_do_not_repeat(hist, plan, len(dofs) // 2, tol) \
-            and rest > 0:
+    n_nodes = len(dofs) // 2
+    chaotic = lyap.positive(float(integ.chaos_test_sigmas)) and _nodes_do_not_repeat(hist, plan, n_nodes, tol)
+    if chaotic and rest > 0:
         keep(advance(system, state, rest, dofs))
-    return taken[0], taken[1], lyap
+        chaotic = _nodes_do_not_repeat(hist, plan, n_nodes, tol)
+    return taken[0], taken[1], lyap, chaotic
 
 
 def _nodes_do_not_repeat(hist: _History, plan: _Plan, n_nodes: int, tol: float) -> bool:
