@@ -37,10 +37,15 @@ Chaos test
     *chaotic_state* when it is positive beyond ``chaos_test_sigmas`` standard
     errors and the recorded nodes do not repeat over whole forcing periods to
     the tolerance, and the record is the whole record after the test's start.
-    A slow transient cannot pass it: a motion decaying towards a stable
-    periodic or quasi-periodic one has a negative or zero exponent, however
-    slowly it decays. Otherwise the run goes on as without the test (the
-    exponent and its error are kept per speed either way).
+    A slow transient towards a periodic or quasi-periodic motion cannot pass
+    it: that has a negative or zero exponent, however slowly it decays. It
+    says the state is chaotic, not that its statistics are stationary: a
+    chaotic motion whose amplitude still drifts passes, and the record's
+    peak-to-peak is then a sample of it (on three 10 um speeds it differed
+    from one after about 1300 revolutions by up to 56 %, against up to 22 %
+    for a record at the 400-revolution cap; README). Otherwise the run goes
+    on as without the test (the exponent and its error are kept per speed
+    either way).
 
 Record
     The last ``max(record_revolutions, record_forcing_periods * T_F)``
