@@ -234,12 +234,15 @@ def test_a_speed_ended_early_as_irregular_is_irregular_at_the_cap(rpm):
         assert not _class(ind).startswith("period"), (j, REGIMES[ind["regime_code"]])
 
 
-@pytest.mark.parametrize("study, rpm", [("nlrub_r10_c10um", 33000.0), ("nlrub_r15_c10um", 36150.0),
-                                        ("norub_g1_c10um", 42000.0)])
+# speeds whose exponent exceeds 3 standard errors by a wide margin, at the test and at the cap
+# (here 8.0 / 5.9, 8.3 / 6.9 and 7.2 / 5.6 errors): a chaotic run's estimate moves with the CPU's
+# rounding by about one error, and neighbouring speeds at 3.3-4 errors would not hold on another CPU
+@pytest.mark.parametrize("study, rpm", [("nlrub_r10_c10um", 33000.0), ("nlrub_r15_c10um", 33450.0),
+                                        ("norub_g1_c10um", 41100.0)])
 def test_a_speed_ended_early_as_chaotic_is_irregular_at_the_cap(study, rpm):
     """Three speeds of the 10 um studies that ran to the 400-revolution cap unsettled (their
-    decay times, 160-190 revolutions, leave the stationarity test no verdict before it): the
-    chaos test ends them after the test and a record (154 revolutions) as chaotic_state, the
+    decay times, 150-215 revolutions, leave the stationarity test no verdict before it): the
+    chaos test ends them after the test and a record (124-154 revolutions) as chaotic_state, the
     state's largest Lyapunov exponent positive beyond 3 standard errors. Integrated on to the
     cap, the motion is still irregular there: not settled, the nodes' orbit residual above the
     tolerance, and the exponent measured again at the cap still positive beyond 3 errors."""
