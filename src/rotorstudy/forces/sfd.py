@@ -238,9 +238,12 @@ def sfd_film(x, y, vx, vy, scale, inv_clearance):
 #: Gauss-Legendre rule on the film half for the film's position stiffness (:func:`sfd_film_stiffness`)
 STIFFNESS_NODES = 64
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(STIFFNESS_NODES)
+#: the rule's nodes as rotations from the velocity direction: ``cos, sin`` of ``pi/2 x_i``, so
+#: that a node's direction is one complex product away from ``psi``'s (no trigonometry per node)
+_GL_COS, _GL_SIN = np.cos(0.5 * np.pi * _GL_X), np.sin(0.5 * np.pi * _GL_X)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"reassoc", "contract"})
 def sfd_film_stiffness(x, y, vx, vy, scale, inv_clearance):
     """The film force's position stiffness ``K = -dF/dx`` (N/m): ``(kxx, kxy, kyx, kyy)``.
 
@@ -254,14 +257,12 @@ def sfd_film_stiffness(x, y, vx, vy, scale, inv_clearance):
     v, cpsi, spsi = _polar(vx, vy)
     if v == 0.0:
         return 0.0, 0.0, 0.0, 0.0
-    psi = math.atan2(spsi, cpsi)
     kxx = 0.0
     kxy = 0.0
     kyy = 0.0
-    for i in range(_GL_X.shape[0]):
-        t = psi + 0.5 * math.pi * _GL_X[i]
-        c = math.cos(t)
-        s = math.sin(t)
+    for i in range(_GL_X.shape[0]):  # the node at t = psi + pi/2 x_i
+        c = cpsi * _GL_COS[i] - spsi * _GL_SIN[i]
+        s = spsi * _GL_COS[i] + cpsi * _GL_SIN[i]
         h = 1.0 - inv_clearance * (x * c + y * s)
         w = _GL_W[i] * (c * vx + s * vy) / (h * h * h * h)
         kxx += w * c * c
