@@ -124,29 +124,52 @@ def chunk_cost(repeat=3, reduction=None):
 #: tangent replayed along the flow already run from the same point (EngineOrbits.tangent)
 SHOOTING_METHODS = ("differences", "tangent carried", "tangent replayed")
 
+#: the shooting benchmark's cases: Fig 14a's (linear supports + rub, 20100 rpm, the full model at
+#: 256 steps per revolution) and Fig 10a's (nonlinear supports, norub_g1_c1um of the paper's
+#: config, 9000 rpm, the reduced model at the orbit study's 4096 steps per revolution, where the
+#: differences are not to be trusted: the contacts make the map rough at their scale)
+SHOOTING_CASES = {"linear supports + rub, 20100 rpm": dict(rpm=20100.0, study=None, methods=SHOOTING_METHODS, repeat=3),
+                  "Fig 10a, nonlinear supports, 9000 rpm, 4096 steps/rev": dict(
+                      rpm=9000.0, study="norub_g1_c1um", steps=4096, methods=("differences", "tangent replayed"), repeat=3)}
 
-def shooting_cost(rpm=20100.0, repeat=3):
-    """One periodic orbit by shooting and its six largest Floquet multipliers, on the engine with
-    linear supports and the rub (Fig 14a's case), from the settled state of a time integration:
-    median wall times, the integrations over one forcing period (flows) and the exact tangent's
-    products each takes, with the monodromy products by each of :data:`SHOOTING_METHODS`, side
-    by side."""
-    from rotorstudy.solver import run_operating_point
+
+def _study_case(study, steps):
+    """The case of ``study`` in the paper's config at ``steps`` per revolution (the step it asks)."""
+    from rotorstudy.study.config import all_studies, case_dict
+    from rotorstudy.yamlio import load_yaml
+
+    cfg = load_yaml((ROOT / "config" / "config.yaml").read_bytes())
+    doc = case_dict(cfg, all_studies(cfg)[study], ROOT)
+    doc.setdefault("integration", {})["steps_per_revolution"] = int(steps)
+    doc["integration"]["max_time_step"] = 1.0
+    return case_from_dict(doc, study)
+
+
+def shooting_cost(rpm=20100.0, study=None, steps=None, methods=SHOOTING_METHODS, repeat=3):
+    """One periodic orbit by shooting and its six largest Floquet multipliers from the settled
+    state of a time integration (:meth:`EngineOrbits.settled`), on the engine with linear
+    supports and the rub (``study`` None) or on ``study`` of the paper's config at ``steps`` per
+    revolution: median wall times, the integrations over one forcing period (flows) and the
+    exact tangent's products each takes, with the monodromy products by each of ``methods``
+    (:data:`SHOOTING_METHODS`), side by side."""
     from rotorstudy.orbits import ShootingOptions, floquet_multipliers, periodic_orbit
     from rotorstudy.solver.engine_orbits import EngineOrbits, engine_flow, engine_flow_jvp, engine_scale
 
-    case = case_from_dict(dict(BASE, supports=dict(variant="linear", springs=GROUP2),
-                               rub=dict(enabled=True, k_c=1e9)))
+    if study is None:
+        case = case_from_dict(dict(BASE, supports=dict(variant="linear", springs=GROUP2),
+                                   rub=dict(enabled=True, k_c=1e9)))
+    else:
+        case = _study_case(study, steps)
     s = build_system(case, rpm)
-    _, state = run_operating_point(s)
-    flow, steps = engine_flow(s, state.angles)
-    orbits = EngineOrbits(case, state.angles)
+    state, verdict, _ = EngineOrbits(case, np.zeros(2), built=[s]).settled(rpm)
+    flow, n_steps = engine_flow(s, state.angles)
+    orbits = EngineOrbits(case, state.angles, built=[s])
     kinds = {"differences": (flow, None, "differences"), "tangent carried": (flow, engine_flow_jvp(s, state.angles), "tangent"),
              "tangent replayed": (lambda x: orbits.flow(x, rpm), lambda x, V: orbits.tangent(x, V, rpm), "tangent")}
     x0 = np.concatenate([state.q, state.v])
     scale = engine_scale(s, x0)
-    res = dict(rpm=rpm, state_size=2 * s.n, steps_per_flow=steps)
-    for how in SHOOTING_METHODS:
+    res = dict(rpm=rpm, study=study, start=verdict, state_size=2 * s.n, steps_per_flow=n_steps, methods=list(methods))
+    for how in methods:
         fl, tangent, monodromy = kinds[how]
         opts = ShootingOptions(tol=1e-8, multipliers=6, monodromy=monodromy)
         out = {}
@@ -340,7 +363,7 @@ def main():
     wall_r, _, steps_r = chunk_cost(reduction=REDUCTION)
     res["sweep_chunk_reduced"] = dict(res["sweep_chunk"], wall_s=wall_r, steps=steps_r,
                                       us_per_step_all_in=1e6 * wall_r / steps_r, reduction=REDUCTION)
-    res["shooting"] = shooting_cost()
+    res["shooting"] = {label: shooting_cost(**kw) for label, kw in SHOOTING_CASES.items()}
     res["solve_ivp_baseline"] = solve_ivp_baseline()
     res["peak_memory_chunk_mib"] = peak_memory_of_chunk()
     if args.scaling:
@@ -360,15 +383,15 @@ def main():
     print(f"{'  the same per step (set-up, analysis incl.)':<44} {1e6 * wall / chunk_steps:>14.2f}")
     print(f"{'s per sweep chunk, reduced model':<44} {wall_r:>14.2f}")
     print(f"{'  the same per step (set-up, analysis incl.)':<44} {1e6 * wall_r / steps_r:>14.2f}")
-    sh = res["shooting"]
-    for how in SHOOTING_METHODS:
-        h = sh[how]
-        print(f"{'shooting, ' + how + ': orbit (s), flows+products':<44} {h['orbit_wall_s']:>14.3f} "
-              f"{h['orbit_flow_evaluations']:>4d}+{h['orbit_tangent_products']:<4d} ({sh['state_size']} states, "
-              f"{sh['steps_per_flow']} steps per flow, linear supports + rub)")
-        print(f"{'  six Floquet multipliers (s), flows+products':<44} {h['multipliers_wall_s']:>14.3f} "
-              f"{h['multipliers_flow_evaluations']:>4d}+{h['multipliers_tangent_products']:<4d} "
-              f"(|mu|max {h['largest_multiplier']:.6f})")
+    for label, sh in res["shooting"].items():
+        print(f"shooting, {label} ({sh['state_size']} states, {sh['steps_per_flow']} steps per flow):")
+        for how in sh["methods"]:
+            h = sh[how]
+            print(f"{'  ' + how + ': orbit (s), flows+products':<44} {h['orbit_wall_s']:>14.3f} "
+                  f"{h['orbit_flow_evaluations']:>4d}+{h['orbit_tangent_products']:<4d}")
+            print(f"{'  ' + how + ': six multipliers (s), flows+products':<44} {h['multipliers_wall_s']:>14.3f} "
+                  f"{h['multipliers_flow_evaluations']:>4d}+{h['multipliers_tangent_products']:<4d} "
+                  f"(|mu|max {h['largest_multiplier']:.6f})")
     b = res["solve_ivp_baseline"]
     print(f"{'solve_ivp RK45 wall (s), 2 revs at 10800':<44} {b['rk45_wall_s']:>14.3f}")
     print(f"{'Radau reference wall (s), same window':<44} {b['reference_wall_s']:>14.3f}")

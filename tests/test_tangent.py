@@ -229,3 +229,37 @@ def test_the_engine_problem_replays_its_tangent_along_its_last_flow():
     # a trial point outside the physics (every displacement 1e4 times the settled one: the SFD
     # rings through their clearance) gives NaN, which shooting takes as a worse residual
     assert np.isnan(orbits.flow(1e4 * x, 9000.0)).all()
+
+
+def test_a_replayed_steps_link_response_is_the_inverse_of_its_twin():
+    """The replay's link phase (module docstring of solver/tangent.py): the compiled response
+    matrix ``(I + W S)^-1`` (Gauss-Jordan with pivoting) equals NumPy's inverse, also where
+    pivoting is needed (a zero diagonal), and its product gives the carried step's ``dg1`` from
+    the substitution ``dr1 = (I + S W)^-1 (dr_lin - S D1 (drd_hat - cv dr_hat))``."""
+    from rotorstudy.solver.tangent import _invert, _response_matrix
+
+    rng = np.random.default_rng(7)
+    a = rng.standard_normal((6, 6))
+    a[0, 0] = 0.0  # the first pivot must come from another row
+    got = a.copy()
+    _invert(got, np.zeros(6, dtype=np.int64), np.empty(6))
+    np.testing.assert_allclose(got, np.linalg.inv(a), rtol=0, atol=1e-12 * np.abs(np.linalg.inv(a)).max())
+
+    nl, cv = 4, 3.0e3
+    X = rng.standard_normal((2 * nl, 2 * nl))
+    S = 1e-8 * (X @ X.T + np.eye(2 * nl))  # a compliance: symmetric positive definite, m/N
+    kmat = 1e8 * rng.standard_normal((nl, 2, 2))
+    dmat = 1e4 * np.abs(rng.standard_normal((nl, 2, 2)))
+    W, D = np.zeros((2 * nl, 2 * nl)), np.zeros((2 * nl, 2 * nl))
+    for l in range(nl):
+        W[2 * l:2 * l + 2, 2 * l:2 * l + 2] = kmat[l] + cv * dmat[l]
+        D[2 * l:2 * l + 2, 2 * l:2 * l + 2] = dmat[l]
+    G = np.empty((2 * nl, 2 * nl))
+    _response_matrix(S, kmat, dmat, cv, G, np.zeros(2 * nl, dtype=np.int64), np.empty(2 * nl))
+    want = np.linalg.inv(np.eye(2 * nl) + W @ S)
+    np.testing.assert_allclose(G, want, rtol=0, atol=1e-12 * np.abs(want).max())
+    r_lin, r_hat, rd_hat = (rng.standard_normal(2 * nl) for _ in range(3))
+    dr1 = np.linalg.solve(np.eye(2 * nl) + S @ W, r_lin - S @ D @ (rd_hat - cv * r_hat))
+    dg_carried = -(W - cv * D) @ dr1 - D @ (rd_hat + cv * (dr1 - r_hat))
+    dg_replayed = -G @ (W @ r_lin + D @ (rd_hat - cv * r_hat))
+    np.testing.assert_allclose(dg_replayed, dg_carried, rtol=0, atol=1e-10 * np.abs(dg_carried).max())

@@ -78,6 +78,18 @@ class Assembly:
     #: bearings as springs): ``K == sum(K_parts.values())``, ``M == sum(M_parts.values())``
     K_parts: dict = field(default_factory=dict, repr=False)
     M_parts: dict = field(default_factory=dict, repr=False)
+    _mass_lu: tuple | None = field(default=None, init=False, repr=False, compare=False)
+
+    def solve_mass(self, rhs: np.ndarray) -> np.ndarray:
+        """``M^-1 rhs`` (a vector or columns) by an LU factorization of ``M`` made on the first
+        call and kept (``M`` is not changed after assembly)."""
+        if self._mass_lu is None or self._mass_lu[0] is not self.M:
+            from scipy.linalg import lu_factor
+
+            self._mass_lu = (self.M, lu_factor(self.M, check_finite=False))
+        from scipy.linalg import lu_solve
+
+        return lu_solve(self._mass_lu[1], rhs, check_finite=False)
 
     def gyroscopic(self, spool_speeds: dict) -> np.ndarray:
         """``sum_s Omega_s G_s`` for the given spool speeds (rad/s)."""

@@ -305,7 +305,7 @@ def replay_tangent(system: System, trajectory: LinkTrajectory, tangent, tape=Non
     sc = scheme(system.dt, sa["rho_inf"])
     steps = trajectory.rows.shape[0]
     if trajectory.tape is None:
-        if tape is not None and tape.jac.shape == (steps, m2, m2) and tape.kmat.shape[1] == system.links.n:
+        if tape is not None and tape.response.shape == (steps, m2, m2) and tape.kmat.shape[1] == system.links.n:
             tape.filled[0] = False
             trajectory.tape = tape
         else:

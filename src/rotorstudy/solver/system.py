@@ -106,7 +106,7 @@ class System:
         """``M^-1 (f - Ct v - K q + B g)`` with the spools at ``angles`` (rad)."""
         g, *_ = self.link_state(q, v, angles)
         a = self.assembly
-        return np.linalg.solve(a.M, self.external_force(angles) + self.B @ g - self.Ct @ v - a.K @ q)
+        return a.solve_mass(self.external_force(angles) + self.B @ g - self.Ct @ v - a.K @ q)
 
     def acceleration_tangent(self, q: np.ndarray, v: np.ndarray, angles: np.ndarray, dq, dv) -> np.ndarray:
         """The derivative of :meth:`acceleration` along ``(dq, dv)`` (rows of tangent vectors, or
@@ -120,7 +120,7 @@ class System:
         dg = -(np.einsum("lij,ljk->lik", kmat, dr.reshape(nl, 2, k))
                + np.einsum("lij,ljk->lik", dmat, drd.reshape(nl, 2, k))).reshape(2 * nl, k)
         a = self.assembly
-        return np.linalg.solve(a.M, self.B @ dg - self.Ct @ dv - a.K @ dq).T
+        return a.solve_mass(self.B @ dg - self.Ct @ dv - a.K @ dq).T
 
     @property
     def reference_omega(self) -> float:

@@ -18,6 +18,12 @@ unbalance and zero link loads of their own. So the tangent is that of the exact 
 step's equations, not of the Newton iterates, and needs no difference step: propagated over a
 forcing period it gives monodromy-matrix products to rounding (:mod:`.engine_orbits`).
 
+Eliminating ``dr1`` (``W = K1 + cv D1``; ``W (I + S W)^-1 = (I + W S)^-1 W``) gives the same
+``dg1`` as one product, ``dg1 = -(I + W S)^-1 (W dr_lin + D1 (drd_hat - cv dr_hat))``: the run
+carrying its vectors factors ``I + S W`` (the Newton matrix's builder) and solves, once a step;
+a replay (:func:`tangent_replay`) keeps the step's response matrix ``(I + W S)^-1`` itself, so
+that each later vector's link phase is a matrix-vector product instead of a substitution.
+
 Its readable twin is :func:`step_tangent_reference` (dense NumPy, one step at a time).
 """
 from __future__ import annotations
@@ -131,9 +137,108 @@ def _step_linearisation(links, cv, r, r_hat, rd_hat, phase, tw, jw):
     _newton_matrix(links.S, jw.kmat, jw.dmat, cv, jw.jac, jw.piv, jw.lu_work)
 
 
+@njit(cache=True, fastmath={"reassoc", "contract"}, _nrt=False)
+def _invert(a, piv, work):
+    """``a = a^-1`` in place by Gauss-Jordan elimination with partial pivoting (``piv``, ``work``:
+    length m): the row interchanges, undone at the end as column interchanges in reverse order.
+    The pivot row is copied to ``work`` so that the row updates are unit-stride and free of
+    aliasing. A zero pivot gives inf/NaN."""
+    m = a.shape[0]
+    for k in range(m):
+        p = k
+        big = abs(a[k, k])
+        for i in range(k + 1, m):
+            v = abs(a[i, k])
+            if v > big:
+                big = v
+                p = i
+        piv[k] = p
+        rk = a[k]
+        if p != k:
+            rp = a[p]
+            for j in range(m):
+                tmp = rk[j]
+                rk[j] = rp[j]
+                rp[j] = tmp
+        inv = 1.0 / rk[k]
+        rk[k] = 1.0
+        for j in range(m):
+            rk[j] *= inv
+            work[j] = rk[j]
+        for i in range(m):
+            if i != k:
+                ri = a[i]
+                f = ri[k]
+                ri[k] = 0.0
+                for j in range(m):
+                    ri[j] -= f * work[j]
+    for k in range(m - 1, -1, -1):
+        p = piv[k]
+        if p != k:
+            for i in range(m):
+                ri = a[i]
+                tmp = ri[k]
+                ri[k] = ri[p]
+                ri[p] = tmp
+
+
 @njit(cache=True, _nrt=False)
-def _advance_vectors(tangent, sc, fused, linear, loads0, links, t_0, t1, tw, jw):
-    """Every tangent vector through one step, with the step's linearisation in ``jw``."""
+def _response_matrix(S, kmat, dmat, cv, out, piv, work):
+    """``out = (I + W S)^-1``, ``W = blockdiag(kmat + cv dmat)``: a step's link-force response
+    (module docstring)."""
+    m2 = S.shape[0]
+    for l in range(kmat.shape[0]):
+        k = kmat[l]
+        d = dmat[l]
+        s0 = S[2 * l]
+        s1 = S[2 * l + 1]
+        for i in range(2):
+            row = out[2 * l + i]
+            w0 = k[i, 0] + cv * d[i, 0]
+            w1 = k[i, 1] + cv * d[i, 1]
+            for c in range(m2):
+                row[c] = w0 * s0[c] + w1 * s1[c]
+            row[2 * l + i] += 1.0
+    _invert(out, piv, work)
+
+
+@njit(cache=True, _nrt=False)
+def _replay_linearisation(links, cv, r, r_hat, rd_hat, phase, tw, jw, kmat, dmat, response):
+    """The links' complete Jacobians at the step's converged ``r`` (and ``rd1``) and the step's
+    response matrix ``(I + W S)^-1``, into one step's tape (``kmat``, ``dmat``, ``response``)."""
+    for i in range(r.shape[0]):
+        tw.drd[i] = rd_hat[i] + cv * (r[i] - r_hat[i])  # rd1, for the Jacobians
+    link_jacobians(r, tw.drd, phase, links.kinds, links.params, links.omegas, links.dirs, jw.rd, kmat, dmat)
+    _response_matrix(links.S, kmat, dmat, cv, response, jw.piv, jw.lu_work)
+
+
+@njit(cache=True, fastmath={"reassoc", "contract"}, _nrt=False)
+def _link_tangent_replayed(kmat, dmat, response, cv, tw, dg):
+    """``dg1 = -(I + W S)^-1 (W dr_lin + D1 (drd_hat - cv dr_hat))`` of one vector from its
+    ``dr_lin``, ``dr_hat``, ``drd_hat`` (in ``tw``) with a step's tape (module docstring)."""
+    u = tw.dr
+    for l in range(kmat.shape[0]):  # W dr_lin + D1 (drd_hat - cv dr_hat) = K1 dr_lin + D1 (drd_hat + cv (dr_lin - dr_hat))
+        k = kmat[l]
+        d = dmat[l]
+        x0 = tw.r_lin[2 * l]
+        x1 = tw.r_lin[2 * l + 1]
+        y0 = tw.rd_hat[2 * l] + cv * (x0 - tw.r_hat[2 * l])
+        y1 = tw.rd_hat[2 * l + 1] + cv * (x1 - tw.r_hat[2 * l + 1])
+        for i in range(2):
+            u[2 * l + i] = k[i, 0] * x0 + k[i, 1] * x1 + d[i, 0] * y0 + d[i, 1] * y1
+    m2 = u.shape[0]
+    for i in range(m2):
+        row = response[i]
+        acc = 0.0
+        for c in range(m2):
+            acc += row[c] * u[c]
+        dg[i] = -acc
+
+
+@njit(cache=True, _nrt=False)
+def _advance_vectors(tangent, sc, fused, linear, loads0, links, t_0, t1, tw, jw, tape, step):
+    """Every tangent vector through one step, with the step's linearisation in ``jw``
+    (``step < 0``) or in ``tape`` at ``step`` (:func:`tangent_replay`)."""
     cv = sc.cv
     for j in range(tangent.dq.shape[0]):
         dq, dv, da, dg, aq = tangent.dq[j], tangent.dv[j], tangent.da[j], tangent.dg[j], tangent.aq[j]
@@ -145,7 +250,10 @@ def _advance_vectors(tangent, sc, fused, linear, loads0, links, t_0, t1, tw, jw)
             linear_rhs(linear, loads0, links, sc.af, sc.inv1f, t_0, t1, tw.uw, aq, dg, tw.rhs)
             _block_solve(linear.blk_start, linear.blk_inv, tw.rhs, tw.q_lin)
         link_predictors(links, fused, tw.q_lin, tw.q_hat, tw.v_hat, tw.g_scaled, tw.r_lin, tw.r_hat, tw.rd_hat)
-        _link_tangent(links, cv, jw, tw, dg)
+        if step < 0:
+            _link_tangent(links, cv, jw, tw, dg)
+        else:
+            _link_tangent_replayed(tape.kmat[step], tape.dmat[step], tape.response[step], cv, tw, dg)
         update_state(dq, dv, da, sc, fused, links, dg, tw.g_scaled, tw.q_lin, tw.q_hat, tw.v_hat, aq, tw.rhs)
 
 
@@ -155,42 +263,23 @@ def tangent_step(tangent, sc, fused, linear, loads0, links, t_0, t1, r, r_hat, r
     ``r`` with predictors ``r_hat``, ``rd_hat`` and link phases ``phase`` at ``t1``. ``linear``
     and ``loads0`` are the run's structure and loads with zero loads (:func:`zero_loads`)."""
     _step_linearisation(links, sc.cv, r, r_hat, rd_hat, phase, tw, jw)
-    _advance_vectors(tangent, sc, fused, linear, loads0, links, t_0, t1, tw, jw)
+    _advance_vectors(tangent, sc, fused, linear, loads0, links, t_0, t1, tw, jw, _NO_TAPE, -1)
 
 
 #: every step's linearisation of a run (:func:`tangent_replay`): the links' complete Jacobians
-#: ``kmat``, ``dmat`` (steps, L, 2, 2), the factored matrix ``jac`` (steps, 2L, 2L) and its
-#: pivots ``piv``; ``filled[0]`` whether they hold the run's yet
-Linearisation = namedtuple("Linearisation", ["kmat", "dmat", "jac", "piv", "filled"])
+#: ``kmat``, ``dmat`` (steps, L, 2, 2) and the response matrix ``(I + W S)^-1`` (steps, 2L, 2L;
+#: module docstring); ``filled[0]`` whether they hold the run's yet
+Linearisation = namedtuple("Linearisation", ["kmat", "dmat", "response", "filled"])
 
 
 def linearisation_tape(n_steps: int, m2: int, nl: int) -> Linearisation:
     """An empty :class:`Linearisation` of ``n_steps`` steps (8 (2L)^2 + 64 L bytes a step)."""
     return Linearisation(np.empty((n_steps, nl, 2, 2)), np.empty((n_steps, nl, 2, 2)), np.empty((n_steps, m2, m2)),
-                         np.empty((n_steps, m2), dtype=np.int64), np.zeros(1, dtype=np.bool_))
+                         np.zeros(1, dtype=np.bool_))
 
 
-@njit(cache=True, _nrt=False)
-def _copy(src, dst):
-    """``dst = src`` element by element (C-contiguous arrays of one size)."""
-    s, d = src.reshape(-1), dst.reshape(-1)
-    for i in range(s.shape[0]):
-        d[i] = s[i]
-
-
-@njit(cache=True, _nrt=False)
-def _tape_step(tape, step, jw, store):
-    """Keep (``store``) or take back the step's linearisation in ``jw``."""
-    if store:
-        _copy(jw.kmat, tape.kmat[step])
-        _copy(jw.dmat, tape.dmat[step])
-        _copy(jw.jac, tape.jac[step])
-        _copy(jw.piv, tape.piv[step])
-    else:
-        _copy(tape.kmat[step], jw.kmat)
-        _copy(tape.dmat[step], jw.dmat)
-        _copy(tape.jac[step], jw.jac)
-        _copy(tape.piv[step], jw.piv)
+#: the tape of a run that carries its vectors (none: :func:`tangent_step`)
+_NO_TAPE = linearisation_tape(0, 0, 0)
 
 
 @njit(cache=True)
@@ -198,10 +287,11 @@ def tangent_replay(q0, v0, sc, n_steps, linear0, loads0, links, trajectory, tape
     """Advance every tangent vector over ``n_steps`` steps of a run already made from ``(q0, v0)``
     (block order) with the scheme ``sc`` (:data:`~.generalized_alpha.Scheme`), whose link
     coordinates and predictors it kept (``trajectory``, :data:`~.generalized_alpha.Recording`):
-    the tangent of that run, as carried along it (the same numbers as :func:`tangent_step`),
-    without the run itself. The steps' linearisations are computed into ``tape`` the first time
-    (:class:`Linearisation`) and read back from it after that, so that a replay costs the
-    vectors alone. ``linear0``, ``loads0``: the run's structure and loads without loads
+    the tangent of that run, as carried along it (:func:`tangent_step`; the same numbers to
+    rounding: the link phase is the step's response matrix's product, module docstring), without
+    the run itself. The steps' linearisations are computed into ``tape`` the first time
+    (:class:`Linearisation`) and read from it after that, so that a replay costs the vectors
+    alone. ``linear0``, ``loads0``: the run's structure and loads without loads
     (:func:`zero_loads`)."""
     fused = linear0.blk_hist.shape[0] > 0
     n, m2, nl = q0.shape[0], links.dof_a.shape[0], links.kinds.shape[0]
@@ -216,14 +306,12 @@ def tangent_replay(q0, v0, sc, n_steps, linear0, loads0, links, trajectory, tape
     for step in range(n_steps):
         t_0 = step * sc.dt
         t1 = t_0 + sc.dt
-        if taped:
-            _tape_step(tape, step, jw, False)
-        else:  # the row's (r, r_hat, rd_hat), as _keep_links wrote them
+        if not taped:  # the row's (r, r_hat, rd_hat), as _keep_links wrote them
             row = trajectory[step]
             link_phases(t1, links.kinds, links.params, links.omegas, links.angle0, phase)
-            _step_linearisation(links, sc.cv, row[:m2], row[m2:2 * m2], row[2 * m2:], phase, tw, jw)
-            _tape_step(tape, step, jw, True)
-        _advance_vectors(tangent, sc, fused, linear0, loads0, links, t_0, t1, tw, jw)
+            _replay_linearisation(links, sc.cv, row[:m2], row[m2:2 * m2], row[2 * m2:], phase, tw, jw,
+                                  tape.kmat[step], tape.dmat[step], tape.response[step])
+        _advance_vectors(tangent, sc, fused, linear0, loads0, links, t_0, t1, tw, jw, tape, step)
     tape.filled[0] = True
 
 
