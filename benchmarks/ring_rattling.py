@@ -24,23 +24,8 @@ ROOT = Path(__file__).resolve().parents[1]
 CASES = [("norub_g1_c1um", 9000.0), ("norub_g1_c1um", 14400.0), ("norub_g1_c1um", 20100.0), ("nlrub_r15_c1um", 21000.0)]
 
 
-def harmonic_share(signal, dt, period_s, max_order=200):
-    """The share of the power of ``signal`` (mean removed; Hann window) in the spectral bins at
-    whole multiples of ``1 / period_s``."""
-    x = (signal - signal.mean()) * np.hanning(len(signal))
-    p = np.abs(np.fft.rfft(x)) ** 2
-    f = np.fft.rfftfreq(len(signal), dt)
-    df = f[1] - f[0]
-    on = np.zeros(len(f), bool)
-    for k in range(1, max_order + 1):
-        fk = k / period_s
-        if fk > f[-1]:
-            break
-        on[np.abs(f - fk) <= 1.5 * df] = True
-    return float(p[on].sum() / max(p[1:].sum(), 1e-300))
-
-
 def one(study, rpm, steps):
+    from rotorstudy.analysis.signals import off_harmonic_line
     from rotorstudy.solver import build_system, case_from_dict, run_operating_point
     from rotorstudy.solver.lyapunov import largest_lyapunov_exponent
     from rotorstudy.solver.simulate import advance
@@ -63,7 +48,7 @@ def one(study, rpm, steps):
     run = advance(system, state, n_rec, dofs)
     rel = run.rec_q[:, 0::2] - run.rec_q[:, 1::2]
     period_s = t_f * 2 * np.pi / system.reference_omega
-    shares = [harmonic_share(rel[:, k], system.dt, period_s) for k in range(rel.shape[1])]
+    shares = [1.0 - off_harmonic_line(rel[:, k], system.dt, period_s).share for k in range(rel.shape[1])]
     return dict(study=study, rpm=rpm, steps_per_revolution=int(system.steps_per_revolution), verdict=rec.settling.verdict,
                 transient_revolutions=rec.settling.transient_revolutions,
                 lyapunov_per_s=lyap.exponent, lyapunov_standard_error=lyap.standard_error,

@@ -557,3 +557,82 @@ def test_the_orbit_state_table_says_what_the_whole_state_is():
     assert rows[0]["largest_multiplier"] == 0.78 and np.isnan(rows[1]["largest_multiplier"])
     assert rows[2]["sweep_regimes"] == "node 5: period-1; node 14: chaotic" and rows[1]["lyapunov_per_s"] == 130.0
     assert orbit_state_rows(branch, None)[1]["full_state"] == "chaotic"  # no sweep: nothing said of the nodes
+
+
+def test_the_power_off_a_periods_harmonics_finds_a_second_frequency_and_names_subharmonics():
+    """off_harmonic_line: a signal of a period's harmonics has no power off them (to rounding);
+    one with a line at 15.443 orders carries that line's share there, found to 1e-3 orders, not
+    a subharmonic; a line at 15.5 or 15 + 1/3 orders is named the subharmonic 1/2 or 1/3; the
+    resolution is the record's bin (period / duration)."""
+    from rotorstudy.analysis.signals import off_harmonic_line
+
+    T, periods = 0.044, 51
+    dt = T / 512
+    t = np.arange(512 * periods) * dt
+    base = np.cos(2 * np.pi * 3 * t / T) + 0.5 * np.cos(2 * np.pi * 30 * t / T + 0.3)
+    clean = off_harmonic_line(base, dt, T)
+    assert clean.share < 1e-8 and clean.resolution == pytest.approx(1.0 / periods)
+    for order, fraction in [(15.443, None), (15.5, (1, 2)), (15.0 + 1.0 / 3.0, (1, 3)), (7.75, (1, 4))]:
+        line = off_harmonic_line(base + 0.3 * np.cos(2 * np.pi * order * t / T + 1.0), dt, T)
+        power_share = 0.3**2 / (1.0 + 0.5**2 + 0.3**2)
+        assert line.share == pytest.approx(power_share, rel=0.05), order
+        assert abs(line.order - order) < 1e-3 and abs(line.nu - min(order % 1, 1 - order % 1)) < 1e-3
+        assert line.near_fraction(4) == fraction, order
+
+
+def test_the_longer_test_decides_a_speed_neither_shooting_nor_the_first_exponent_does():
+    """orbit_state on a failed solve whose first exponent is not positive beyond 3 errors, with
+    the longer test's numbers: positive longer exponent -> chaotic; a second frequency away from
+    p/q (q <= 4) with the exponent zero within its errors -> quasi-periodic, but with the exponent
+    negative beyond them -> still undecided (a transient decaying); a line at 1/2 -> subharmonic;
+    too little power off the harmonics -> undecided. Without the longer test, undecided."""
+    from types import SimpleNamespace
+
+    from rotorstudy.analysis.signals import OffHarmonicLine
+    from rotorstudy.solver.engine_orbits import LongerTest
+    from rotorstudy.solver.lyapunov import LyapunovEstimate
+    from rotorstudy.study.branches import ORBIT_STATES, orbit_state
+
+    def lyap(mean, err):
+        return LyapunovEstimate(mean, err, np.array([mean]), 0.1, 4096)
+
+    failed = SimpleNamespace(converged=False)
+    settled = (object(), "unsettled", lyap(4.2, 29.4))  # 40950 rpm of norub_g1_c1um: 64 revolutions say nothing
+
+    def longer(mean, err, share, nu):
+        lines = {(5, "x"): OffHarmonicLine(0.01, 30.088, 0.088, 0.0196),
+                 (14, "x"): OffHarmonicLine(share, 15.0 + nu, nu, 0.0196)}
+        return LongerTest(lyap(mean, err), lines, 1536.0)
+
+    assert orbit_state(failed, "", settled, 3.0) == ORBIT_STATES[4]
+    assert orbit_state(failed, "", settled, 3.0, longer(51.7, 7.7, 0.01, 0.1)) == ORBIT_STATES[3]
+    assert orbit_state(failed, "", settled, 3.0, longer(-4.7, 2.9, 0.23, 0.443)) == ORBIT_STATES[6]
+    assert orbit_state(failed, "", settled, 3.0, longer(-40.0, 2.9, 0.23, 0.443)) == ORBIT_STATES[4]
+    assert orbit_state(failed, "", settled, 3.0, longer(-40.0, 2.9, 0.23, 0.49)) == ORBIT_STATES[7]
+    assert orbit_state(failed, "", settled, 3.0, longer(-4.7, 2.9, 0.02, 0.443)) == ORBIT_STATES[4]
+    assert longer(-4.7, 2.9, 0.23, 0.443).strongest[0] == (14, "x")
+
+
+def test_the_longer_test_of_a_settled_periodic_state_finds_no_second_frequency():
+    """EngineOrbits.longer_test on the linear supports (reduced model, 64 steps per revolution,
+    short runs): the record spans its revolutions at every recorded DOF, the exponent is
+    negative beyond two errors (the slowest decay) and a periodic state's power off the forcing
+    harmonics is far below the share that would call a second frequency; kept per speed."""
+    from conftest import ENGINE
+
+    from rotorstudy.solver import case_from_dict
+    from rotorstudy.solver.engine_orbits import EngineOrbits
+    from rotorstudy.study.branches import SECOND_FREQUENCY_SHARE
+
+    doc = dict(engine=str(ENGINE), speed_ratio=1.5, supports=dict(variant="linear", sfds=[]),
+               unbalance=[dict(node=5, value=1e-5), dict(node=14, value=2e-5)], record_nodes=[5, 14],
+               reduction=dict(max_frequency=10000.0), integration=dict(steps_per_revolution=64))
+    orbits = EngineOrbits(case_from_dict(doc, "linear"), np.zeros(2), longer_revolutions=40.0, longer_windows=4,
+                          longer_record_revolutions=150.0)
+    test = orbits.longer_test(9000.0)
+    assert test.revolutions == pytest.approx(150.0, abs=1.0) and set(test.lines) == {(5, "x"), (5, "y"), (14, "x"), (14, "y")}
+    assert test.lyapunov.exponent < -2.0 * test.lyapunov.standard_error and len(test.lyapunov.window_exponents) == 4
+    assert test.strongest[1].share < 0.1 * SECOND_FREQUENCY_SHARE
+    assert orbits.longer_test(9000.0) is test
+    with pytest.raises(ValueError, match="longer_revolutions"):
+        EngineOrbits(case_from_dict(doc, "linear"), np.zeros(2), longer_revolutions=600.0, longer_record_revolutions=300.0)

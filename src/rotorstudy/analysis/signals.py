@@ -1,5 +1,8 @@
-"""Functions of sampled signals: Poincare sections, spectra, peak-to-peak amplitude."""
+"""Functions of sampled signals: Poincare sections, spectra, peak-to-peak amplitude, the power
+off a period's harmonics."""
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -82,3 +85,57 @@ def amplitude_spectrum(t: np.ndarray, x: np.ndarray):
 def peak_to_peak(x: np.ndarray) -> np.ndarray:
     """``max - min`` along time (axis 0)."""
     return np.max(x, axis=0) - np.min(x, axis=0)
+
+
+@dataclass(frozen=True)
+class OffHarmonicLine:
+    """What a signal carries besides the harmonics of a period (:func:`off_harmonic_line`).
+
+    ``share``: the share of its power (mean removed, Hann window) outside the bins of the
+    harmonics ``k / period``; ``order``: the strongest spectral line outside them, in orders of
+    ``1 / period`` (interpolated on a zero-padded spectrum); ``nu``: its distance to the nearest
+    harmonic, in (0, 1/2] (a second frequency's rotation number up to its sign: 1/2 for a
+    period doubling, 1/q for period q); ``resolution``: one bin of the record, in orders
+    (``period / duration``).
+    """
+
+    share: float
+    order: float
+    nu: float
+    resolution: float
+
+    def near_fraction(self, max_denominator: int = 4):
+        """``(p, q)`` with ``q <= max_denominator`` whose ``p/q`` is within one bin of ``nu``
+        (the line is then a subharmonic of the period at the record's resolution), else None."""
+        best = None
+        for q in range(2, max_denominator + 1):
+            for p in range(1, q // 2 + 1):
+                d = abs(self.nu - p / q)
+                if d <= self.resolution and (best is None or d < best[0]):
+                    best = (d, p, q)
+        return None if best is None else best[1:]
+
+
+def off_harmonic_line(x: np.ndarray, dt: float, period: float, pad: int = 16) -> OffHarmonicLine:
+    """The power of the samples ``x`` (step ``dt``, s) off the harmonics of ``period`` (s) and its
+    strongest line there (:class:`OffHarmonicLine`). A harmonic's bins are those within 1.5 bins
+    of ``k / period`` (the Hann window's main lobe); the line's order is the maximum of the
+    spectrum zero-padded ``pad`` times, outside those bins. A periodic signal of that period has
+    ``share`` at rounding level; a quasi-periodic one, lines at ``k +- nu``."""
+    n = len(x)
+    xm = (np.asarray(x, float) - np.mean(x)) * np.hanning(n)
+    p = np.abs(np.fft.rfft(xm)) ** 2
+    order = np.fft.rfftfreq(n, dt) * period  # bin frequencies in orders of 1/period
+    bin_order = order[1]
+    on = np.abs(order - np.round(order)) <= 1.5 * bin_order
+    on[0] = True
+    total = p[1:].sum()
+    share = float(p[~on].sum() / total) if total > 0 else 0.0
+    pp = np.abs(np.fft.rfft(xm, pad * n)) ** 2
+    fine = np.fft.rfftfreq(pad * n, dt) * period
+    off = np.abs(fine - np.round(fine)) > 1.5 * bin_order
+    if not off.any() or total == 0:
+        return OffHarmonicLine(share, float("nan"), float("nan"), float(bin_order))
+    k = int(np.flatnonzero(off)[np.argmax(pp[off])])
+    line = float(fine[k])
+    return OffHarmonicLine(share, line, float(abs(line - round(line))), float(bin_order))

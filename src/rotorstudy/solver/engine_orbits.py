@@ -4,6 +4,8 @@ scale for its states and, at each speed, a start of its own (the settled time in
 its largest Lyapunov exponent: where that is positive no periodic orbit attracts)."""
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..orbits import OrbitProblem
@@ -12,6 +14,30 @@ from .system import build_system
 
 #: the link solve's tolerance inside a flow map, m: its differences must not be the solver's noise
 FLOW_NEWTON_TOL = 1e-13
+
+#: the longer test of a speed the first one leaves undecided (:meth:`EngineOrbits.longer_test`):
+#: the exponent's run (revolutions, windows) and the record whose spectrum is taken (revolutions,
+#: the exponent's run included: about 50 forcing periods at speed ratio 1.5)
+LONGER_LYAPUNOV_REVOLUTIONS = 512.0
+LONGER_LYAPUNOV_WINDOWS = 16
+LONGER_RECORD_REVOLUTIONS = 1536.0
+
+
+@dataclass
+class LongerTest:
+    """A longer look at a settled state (:meth:`EngineOrbits.longer_test`): its largest Lyapunov
+    exponent over a longer run and, at each recorded DOF, the power its displacement carries off
+    the forcing period's harmonics (:class:`~rotorstudy.analysis.signals.OffHarmonicLine`) over
+    ``revolutions`` revolutions of the reference spool."""
+
+    lyapunov: object  # LyapunovEstimate
+    lines: dict  # (node, direction) -> OffHarmonicLine
+    revolutions: float
+
+    @property
+    def strongest(self):
+        """``(dof, line)`` of the recorded DOF with the largest share of power off the harmonics."""
+        return max(self.lines.items(), key=lambda kv: kv[1].share)
 
 
 def forcing_period_steps(system) -> int:
@@ -104,13 +130,20 @@ class EngineOrbits:
 
     def __init__(self, case, angles, engine=None, newton_tol: float = FLOW_NEWTON_TOL, keep: int = 8,
                  lyapunov_revolutions: float = 64.0, lyapunov_windows: int = 8, lyapunov_sigmas: float = 3.0,
-                 built=()):
+                 built=(), longer_revolutions: float = LONGER_LYAPUNOV_REVOLUTIONS,
+                 longer_windows: int = LONGER_LYAPUNOV_WINDOWS, longer_record_revolutions: float = LONGER_RECORD_REVOLUTIONS):
         self.case, self.engine, self.newton_tol, self.keep = case, engine, newton_tol, keep
         self.angles = np.asarray(angles, float).copy()
         self.lyapunov_revolutions, self.lyapunov_windows = float(lyapunov_revolutions), int(lyapunov_windows)
         self.lyapunov_sigmas = float(lyapunov_sigmas)
+        if not 0 < longer_revolutions <= longer_record_revolutions or int(longer_windows) < 2:
+            raise ValueError(f"EngineOrbits: longer_revolutions {longer_revolutions} must be in (0, longer_record_revolutions "
+                             f"= {longer_record_revolutions}] and longer_windows {longer_windows} >= 2")
+        self.longer_revolutions, self.longer_windows = float(longer_revolutions), int(longer_windows)
+        self.longer_record_revolutions = float(longer_record_revolutions)
         self._systems: dict = {}
         self._settled: dict = {}
+        self._longer: dict = {}
         self._last = None  # the last flow: (rpm, x, Phi(x), its LinkTrajectory), for the tangent's replays
         self._tape = None  # the last replayed flow's Linearisation: a buffer the next flow's replays reuse
         for system in built:
@@ -156,6 +189,39 @@ class EngineOrbits:
     def settled_if_run(self, rpm):
         """:meth:`settled` at ``rpm`` if it was run, else None (nothing is run)."""
         return self._settled.get(float(rpm))
+
+    def longer_test(self, rpm):
+        """A longer look at the settled state at ``rpm`` (:meth:`settled`; None where it diverged),
+        for a speed that neither shooting nor the first exponent decides (:class:`LongerTest`): on
+        a copy, the largest Lyapunov exponent over ``longer_revolutions`` in ``longer_windows``
+        windows (renormalised once a revolution), and the case's recorded nodes over
+        ``longer_record_revolutions`` from the same start (that run and a plain one after it),
+        with their power off the forcing period's harmonics. Kept per speed."""
+        from ..analysis.signals import off_harmonic_line
+        from .lyapunov import largest_lyapunov_exponent
+
+        key = float(rpm)
+        if key not in self._longer:
+            state = self.settled(key)[0]
+            if state is None:
+                return None
+            system = self.system(key)
+            dofs = [(node, d) for node in self.case.record_nodes for d in ("x", "y")]
+            st = state.copy()
+            parts = []
+            lyap = largest_lyapunov_exponent(system, st, revolutions=self.longer_revolutions,
+                                             windows=self.longer_windows, renormalise_steps=system.steps_per_revolution,
+                                             newton_tol=self.newton_tol, rec_dofs=dofs,
+                                             on_run=lambda run: parts.append(run.rec_q.copy()))
+            done = sum(len(p) for p in parts)
+            rest = int(round(self.longer_record_revolutions * system.steps_per_revolution)) - done
+            if rest > 0:
+                parts.append(advance(system, st, rest, dofs).rec_q)
+            q = np.concatenate(parts)
+            period = float(system.forcing_period()) * 2.0 * np.pi / system.reference_omega
+            lines = {dof: off_harmonic_line(q[:, i], system.dt, period) for i, dof in enumerate(dofs)}
+            self._longer[key] = LongerTest(lyap, lines, len(q) / system.steps_per_revolution)
+        return self._longer[key]
 
     def restart(self, rpm):
         """A start for shooting at ``rpm`` of its own (:attr:`rotorstudy.orbits.OrbitProblem.restart_at`):
@@ -231,5 +297,5 @@ def orbit_record(system, angles, x, dofs, velocities: bool = False):
     return (run.rec_q, run.rec_v) if velocities else run.rec_q
 
 
-__all__ = ["EngineOrbits", "engine_problem", "engine_flow", "engine_flow_jvp", "engine_scale", "forcing_period_steps",
+__all__ = ["EngineOrbits", "LongerTest", "engine_problem", "engine_flow", "engine_flow_jvp", "engine_scale", "forcing_period_steps",
            "orbit_record", "section_state", "section_tangent", "FLOW_NEWTON_TOL"]

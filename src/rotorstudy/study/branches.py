@@ -64,7 +64,9 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
     mu = np.array([pt.multipliers for pt in points])
     verdict = [stability(pt.multipliers) if pt.converged else "not converged" for pt in points]
     settled = [orbits.settled_if_run(pt.parameter) for pt in points]
-    ds_state = [orbit_state(pt, v, st, orbits.lyapunov_sigmas) for pt, v, st in zip(points, verdict, settled)]
+    sig = orbits.lyapunov_sigmas
+    longer = [orbits.longer_test(pt.parameter) if _undecided(pt, st, sig) else None for pt, st in zip(points, settled)]
+    ds_state = [orbit_state(pt, v, st, sig, lt) for pt, v, st, lt in zip(points, verdict, settled, longer)]
     ds = xr.Dataset(coords={
         "rpm": ("rpm", np.asarray(rpms, float), {"units": "rpm",
                                                  "long_name": f"{reference_spool(engine)} (reference spool) speed"}),
@@ -83,6 +85,25 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
         "units": "1/s", "long_name": "largest Lyapunov exponent of the settled state (exact tangent; NaN: not run)"})
     ds["lyapunov_standard_error"] = ("rpm", np.array([e.standard_error if e else np.nan for *_, e in lyap]), {
         "units": "1/s", "long_name": "its standard error over the windows"})
+    strongest = [lt.strongest if lt else None for lt in longer]
+    ds["longer_lyapunov_exponent"] = ("rpm", np.array([lt.lyapunov.exponent if lt else np.nan for lt in longer]), {
+        "units": "1/s", "long_name": f"largest Lyapunov exponent over {orbits.longer_revolutions:g} revolutions in "
+                                     f"{orbits.longer_windows} windows where neither shooting nor the first exponent "
+                                     "decides (NaN: not run)"})
+    ds["longer_lyapunov_standard_error"] = ("rpm", np.array([lt.lyapunov.standard_error if lt else np.nan
+                                                             for lt in longer]), {"units": "1/s",
+                                                                                  "long_name": "its standard error"})
+    ds["off_harmonic_share"] = ("rpm", np.array([st[1].share if st else np.nan for st in strongest]), {
+        "units": "1", "long_name": f"the largest share, over the recorded DOFs, of a displacement's power off the "
+                                   f"forcing period's harmonics over {orbits.longer_record_revolutions:g} revolutions "
+                                   "(the longer test; NaN: not run)"})
+    ds["second_frequency"] = ("rpm", np.array([st[1].nu if st else np.nan for st in strongest]), {
+        "units": "1", "long_name": "that DOF's strongest line off the harmonics: its distance to the nearest harmonic, "
+                                   "in orders of the forcing frequency, in (0, 1/2]"})
+    ds["second_frequency_resolution"] = ("rpm", np.array([st[1].resolution if st else np.nan for st in strongest]), {
+        "units": "1", "long_name": "one spectral bin of the longer test's record, in orders of the forcing frequency"})
+    ds["off_harmonic_dof"] = ("rpm", np.array([f"{st[0][0]}{st[0][1]}" if st else "" for st in strongest], dtype=str),
+                              {"long_name": "the DOF (node and direction) of that line"})
     ds["note"] = ("rpm", np.array([pt.note for pt in points], dtype=str),
                   {"long_name": "what the settled start at this speed said (its verdict and exponent)"})
     ds["residual"] = ("rpm", np.array([pt.residual for pt in points]),
@@ -107,6 +128,8 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
         "method": "shooting (Newton-GMRES) on the forcing-period map of the whole state from the settled "
                   f"time integration at the first speed; {method} continuation",
         "folds_rpm": " ".join(f"{f:.1f}" for f in branch.folds),
+        "longer_lyapunov_revolutions": orbits.longer_revolutions,
+        "longer_record_revolutions": orbits.longer_record_revolutions,
         "units": "SI; rpm for speeds"}))
     rows = [dict(rpm=c["parameter"], rpm_low=c["interval"][0], rpm_high=c["interval"][1], type=c["type"],
                  largest_multiplier_low=float(np.abs(c["multipliers_low"]).max()),
@@ -122,15 +145,32 @@ STALL_UPDATES = 3
 
 #: the words of :func:`orbit_state`
 ORBIT_STATES = ("stable periodic orbit", "unstable periodic orbit", "marginal periodic orbit",
-                "chaotic: no periodic orbit attracts", "shooting did not converge", "diverged")
+                "chaotic: no periodic orbit attracts", "shooting did not converge", "diverged",
+                "quasi-periodic: a second frequency, no orbit of the forcing period",
+                "subharmonic: a line at p/q of the forcing frequency")
+
+#: the share of a recorded displacement's power off the forcing period's harmonics above which the
+#: longer test calls a second frequency there (a periodic state of the forcing period has it at
+#: rounding level; a strong harmonic's leakage through the Hann window gives about 1 %)
+SECOND_FREQUENCY_SHARE = 0.05
+
+#: the subharmonics the longer test names: p/q of the forcing frequency with q up to this
+SUBHARMONIC_DENOMINATOR = 4
 
 
-def orbit_state(point, stability_verdict: str, settled, sigmas: float) -> str:
+def orbit_state(point, stability_verdict: str, settled, sigmas: float, longer=None) -> str:
     """What a branch point says is at its speed (one of :data:`ORBIT_STATES`): the orbit and its
     stability where shooting converged; else, from the settled time integration there
     (:meth:`~rotorstudy.solver.engine_orbits.EngineOrbits.settled`, None if not run): divergence
     where it diverged, chaos where its largest Lyapunov exponent is positive beyond ``sigmas``
-    standard errors (nothing was shot), else that shooting did not converge."""
+    standard errors (nothing was shot). Where neither decides, the longer test
+    (:meth:`~rotorstudy.solver.engine_orbits.EngineOrbits.longer_test`, None if not run) may:
+    chaos if its longer exponent is positive so; a subharmonic if a recorded node carries
+    :data:`SECOND_FREQUENCY_SHARE` or more of its power off the forcing harmonics in a line
+    within one spectral bin of ``p/q`` (``q <= SUBHARMONIC_DENOMINATOR``); quasi-periodic if it
+    does so in a line away from them while the exponent is zero within ``sigmas`` errors (a
+    torus: a negative exponent with such a line is a transient still decaying). Else that
+    shooting did not converge."""
     if point.converged:
         return f"{stability_verdict} periodic orbit"
     if settled is not None:
@@ -139,7 +179,25 @@ def orbit_state(point, stability_verdict: str, settled, sigmas: float) -> str:
             return ORBIT_STATES[5]
         if lyap.positive(sigmas):
             return ORBIT_STATES[3]
+    if longer is not None:
+        lyap = longer.lyapunov
+        if lyap.positive(sigmas):
+            return ORBIT_STATES[3]
+        _, line = longer.strongest
+        if line.share >= SECOND_FREQUENCY_SHARE:
+            if line.near_fraction(SUBHARMONIC_DENOMINATOR) is not None:
+                return ORBIT_STATES[7]
+            if lyap.exponent >= -sigmas * lyap.standard_error:
+                return ORBIT_STATES[6]
     return ORBIT_STATES[4]
+
+
+def _undecided(point, settled, sigmas: float) -> bool:
+    """Whether neither shooting nor the settled state's exponent decides a branch point."""
+    if point.converged or settled is None:
+        return False
+    state, _, lyap = settled
+    return state is not None and not lyap.positive(sigmas)
 
 
 def branch_points(branch: xr.Dataset, speed_factor: float = 1.0) -> list:
@@ -153,6 +211,8 @@ def branch_points(branch: xr.Dataset, speed_factor: float = 1.0) -> list:
         state = str(branch["state"].values[i]) if "state" in branch else ""
         if bool(branch["converged"].values[i]):
             state += f" (|mu|max {float(branch['multiplier_modulus'].values[i].max()):.3g})"
+        elif "longer_lyapunov_exponent" in branch and np.isfinite(branch["longer_lyapunov_exponent"].values[i]):
+            state += f" ({_longer_words(branch, i)} at {steps} steps per revolution)"
         elif "lyapunov_exponent" in branch and np.isfinite(branch["lyapunov_exponent"].values[i]):
             state += (f" (largest Lyapunov exponent {float(branch['lyapunov_exponent'].values[i]):.3g} +- "
                       f"{float(branch['lyapunov_standard_error'].values[i]):.2g} 1/s at {steps} steps per revolution)")
@@ -160,8 +220,23 @@ def branch_points(branch: xr.Dataset, speed_factor: float = 1.0) -> list:
     return out
 
 
+def _longer_words(branch: xr.Dataset, i: int) -> str:
+    """The longer test's numbers at branch point ``i``, in words."""
+    a = branch.attrs
+    value = {k: float(branch[k].values[i]) for k in ("longer_lyapunov_exponent", "longer_lyapunov_standard_error",
+                                                      "off_harmonic_share", "second_frequency",
+                                                      "second_frequency_resolution")}
+    return (f"longer test: largest Lyapunov exponent {value['longer_lyapunov_exponent']:.3g} +- "
+            f"{value['longer_lyapunov_standard_error']:.2g} 1/s over {a.get('longer_lyapunov_revolutions', '?')} "
+            f"revolutions; {100 * value['off_harmonic_share']:.3g} % of node {branch['off_harmonic_dof'].values[i]}'s "
+            f"power off the forcing harmonics over {a.get('longer_record_revolutions', '?')} revolutions, its strongest "
+            f"line {value['second_frequency']:.3f} +- {value['second_frequency_resolution']:.3f} forcing orders from a "
+            "harmonic")
+
+
 ORBIT_STATE_FIELDS = ["rpm", "state", "largest_multiplier", "lyapunov_per_s", "lyapunov_standard_error",
-                      "settled_verdict", "sweep_regimes", "full_state", "note"]
+                      "longer_lyapunov_per_s", "longer_lyapunov_standard_error", "off_harmonic_share",
+                      "second_frequency", "settled_verdict", "sweep_regimes", "full_state", "note"]
 
 
 def orbit_state_rows(branch: xr.Dataset, sweep: xr.Dataset | None = None) -> list:
@@ -186,6 +261,10 @@ def orbit_state_rows(branch: xr.Dataset, sweep: xr.Dataset | None = None) -> lis
             whole = "periodic"
         elif state == "diverged":
             whole = "diverged"
+        elif state == ORBIT_STATES[6]:
+            whole = "quasi-periodic (a torus): a second frequency, the exponent zero within its error"
+        elif state == ORBIT_STATES[7]:
+            whole = "periodic over several forcing periods (a subharmonic line), not shot"
         else:
             whole = "unknown: shooting did not converge and the exponent is not positive beyond its error"
         mu = branch["multiplier_modulus"].values[i]
@@ -193,6 +272,10 @@ def orbit_state_rows(branch: xr.Dataset, sweep: xr.Dataset | None = None) -> lis
                          largest_multiplier=float(np.nanmax(mu)) if np.isfinite(mu).any() else float("nan"),
                          lyapunov_per_s=float(branch["lyapunov_exponent"].values[i]),
                          lyapunov_standard_error=float(branch["lyapunov_standard_error"].values[i]),
+                         **{k: float(branch[v].values[i]) if v in branch else float("nan") for k, v in (
+                             ("longer_lyapunov_per_s", "longer_lyapunov_exponent"),
+                             ("longer_lyapunov_standard_error", "longer_lyapunov_standard_error"),
+                             ("off_harmonic_share", "off_harmonic_share"), ("second_frequency", "second_frequency"))},
                          settled_verdict=str(branch["settled_verdict"].values[i]), sweep_regimes="; ".join(labels),
                          full_state=whole, note=str(branch["note"].values[i])))
     return rows
