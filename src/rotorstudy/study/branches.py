@@ -222,14 +222,15 @@ def branch_points(branch: xr.Dataset, speed_factor: float = 1.0) -> list:
 
 def _longer_words(branch: xr.Dataset, i: int) -> str:
     """The longer test's numbers at branch point ``i``, in words."""
-    a = branch.attrs
+    a = {k: f"{float(branch.attrs[k]):g}" if k in branch.attrs else "?"
+         for k in ("longer_lyapunov_revolutions", "longer_record_revolutions")}
     value = {k: float(branch[k].values[i]) for k in ("longer_lyapunov_exponent", "longer_lyapunov_standard_error",
                                                       "off_harmonic_share", "second_frequency",
                                                       "second_frequency_resolution")}
     return (f"longer test: largest Lyapunov exponent {value['longer_lyapunov_exponent']:.3g} +- "
-            f"{value['longer_lyapunov_standard_error']:.2g} 1/s over {a.get('longer_lyapunov_revolutions', '?')} "
+            f"{value['longer_lyapunov_standard_error']:.2g} 1/s over {a['longer_lyapunov_revolutions']} "
             f"revolutions; {100 * value['off_harmonic_share']:.3g} % of node {branch['off_harmonic_dof'].values[i]}'s "
-            f"power off the forcing harmonics over {a.get('longer_record_revolutions', '?')} revolutions, its strongest "
+            f"power off the forcing harmonics over {a['longer_record_revolutions']} revolutions, its strongest "
             f"line {value['second_frequency']:.3f} +- {value['second_frequency_resolution']:.3f} forcing orders from a "
             "harmonic")
 
