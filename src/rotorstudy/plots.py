@@ -254,18 +254,29 @@ def _draw_branch(ax, speed, y, ok, stable, label, colours=("k", "k"), labelled=N
     return labelled
 
 
-def _mark_chaotic(ax, branch, per):
-    """The speeds where the branch says no periodic orbit attracts (the settled state's largest
-    Lyapunov exponent positive) as a grey band each a grid step wide; True if there is one."""
+#: the branch states with no periodic orbit of the forcing period, as bands: the words a state
+#: starts with (study.branches.ORBIT_STATES), the band's colour and its legend
+ORBITLESS_BANDS = (("chaotic", "0.85", "chaotic (Lyapunov exponent > 0): no orbit"),
+                   ("quasi-periodic", "navajowhite", "quasi-periodic (a second frequency): no orbit"),
+                   ("subharmonic", "palegreen", "a line at p/q of the forcing (subharmonic or locked torus): not shot"))
+
+
+def _mark_orbitless(ax, branch, per):
+    """The speeds where the branch says no periodic orbit of the forcing period attracts (chaos,
+    or what the longer test found instead) as bands each a grid step wide, coloured by
+    :data:`ORBITLESS_BANDS`; returns the words of the kinds drawn."""
     if "state" not in branch:
-        return False
+        return set()
     rpm = branch["rpm"].values
-    chaotic = np.array([str(v).startswith("chaotic") for v in branch["state"].values])
+    states = [str(v) for v in branch["state"].values]
     edges = np.concatenate([[rpm[0] - 50.0], 0.5 * (rpm[1:] + rpm[:-1]), [rpm[-1] + 50.0]])  # halfway to each neighbour
-    for i in np.flatnonzero(chaotic):
-        ax.axvspan(edges[i] * per, edges[i + 1] * per, color="0.85", lw=0, zorder=0,
-                   label="chaotic (Lyapunov exponent > 0): no orbit" if i == np.flatnonzero(chaotic)[0] else None)
-    return bool(chaotic.any())
+    drawn = set()
+    for words, colour, label in ORBITLESS_BANDS:
+        for i in [i for i, st in enumerate(states) if st.startswith(words)]:
+            ax.axvspan(edges[i] * per, edges[i + 1] * per, color=colour, lw=0, zorder=0,
+                       label=None if words in drawn else label)
+            drawn.add(words)
+    return drawn
 
 
 def _mark_bifurcations(ax, bifurcations, per, suffix=""):
@@ -299,8 +310,8 @@ def periodic_branch_figure(branch, sweep, node: int, spool: str, study: str, bif
     axm.plot(b_speed, mod, "o-", ms=2.5, lw=0.8, color="k")
     axm.axhline(1.0, color="0.5", lw=0.8)
     seen = _mark_bifurcations(axm, bifurcations, per)
-    seen |= {"chaotic"} if _mark_chaotic(axm, branch, per) else set()
-    _mark_chaotic(ax, branch, per)
+    seen |= _mark_orbitless(axm, branch, per)
+    _mark_orbitless(ax, branch, per)
     axm.set_ylabel("largest |Floquet multiplier|")
     axm.set_xlabel(f"{spool} speed (rpm)")
     axm.grid(alpha=0.3)
@@ -328,7 +339,7 @@ def orbits_over_bifurcation_figure(sweep, branch, node: int, spool: str, fig_nam
         _draw_branch(ax, speed, points[:, k], ok, stable, "periodic orbit (shooting)", colours=("tab:purple", "tab:red"),
                      labelled=labelled)
     _mark_bifurcations(ax, bifurcations, per, " (located)")
-    _mark_chaotic(ax, branch, per)
+    _mark_orbitless(ax, branch, per)
     ax.legend(fontsize=7, markerscale=3, loc="best", ncol=2)
     ax.set_title(ax.get_title() + f"\nlines: periodic orbits by shooting ({int(ok.sum())} of {len(ok)} converged, "
                  f"{len(bifurcations)} stability changes)", fontsize=9)

@@ -147,7 +147,7 @@ STALL_UPDATES = 3
 ORBIT_STATES = ("stable periodic orbit", "unstable periodic orbit", "marginal periodic orbit",
                 "chaotic: no periodic orbit attracts", "shooting did not converge", "diverged",
                 "quasi-periodic: a second frequency, no orbit of the forcing period",
-                "subharmonic: a line at p/q of the forcing frequency")
+                "subharmonic or locked torus: a second frequency within a spectral bin of p/q of the forcing frequency")
 
 #: the share of a recorded displacement's power off the forcing period's harmonics above which the
 #: longer test calls a second frequency there (a periodic state of the forcing period has it at
@@ -165,9 +165,10 @@ def orbit_state(point, stability_verdict: str, settled, sigmas: float, longer=No
     where it diverged, chaos where its largest Lyapunov exponent is positive beyond ``sigmas``
     standard errors (nothing was shot). Where neither decides, the longer test
     (:meth:`~rotorstudy.solver.engine_orbits.EngineOrbits.longer_test`, None if not run) may:
-    chaos if its longer exponent is positive so; a subharmonic if a recorded node carries
-    :data:`SECOND_FREQUENCY_SHARE` or more of its power off the forcing harmonics in a line
-    within one spectral bin of ``p/q`` (``q <= SUBHARMONIC_DENOMINATOR``); quasi-periodic if it
+    chaos if its longer exponent is positive so; a subharmonic or a torus locked near it if a
+    recorded node carries :data:`SECOND_FREQUENCY_SHARE` or more of its power off the forcing
+    harmonics in a line within one spectral bin of ``p/q`` (``q <= SUBHARMONIC_DENOMINATOR``;
+    the record cannot tell the two apart, nor does the branch shoot over q periods); quasi-periodic if it
     does so in a line away from them while the exponent is zero within ``sigmas`` errors (a
     torus: a negative exponent with such a line is a transient still decaying). Else that
     shooting did not converge."""
@@ -265,7 +266,8 @@ def orbit_state_rows(branch: xr.Dataset, sweep: xr.Dataset | None = None) -> lis
         elif state == ORBIT_STATES[6]:
             whole = "quasi-periodic (a torus): a second frequency, the exponent zero within its error"
         elif state == ORBIT_STATES[7]:
-            whole = "periodic over several forcing periods (a subharmonic line), not shot"
+            whole = ("a line at p/q of the forcing frequency to the record's resolution: a motion periodic over q forcing "
+                     "periods or a torus locked near it (not shot over q periods)")
         else:
             whole = "unknown: shooting did not converge and the exponent is not positive beyond its error"
         mu = branch["multiplier_modulus"].values[i]
