@@ -179,12 +179,16 @@ sfd:
 # at that step (assumed, from benchmarks/ring_rattling.py), on a coarser grid (a speed there costs
 # about a minute). Where the exponent is positive the branch says so per speed. extra_rpm: the
 # speeds where the paper names a bifurcation (config/paper_regimes.yaml, in reference-spool rpm;
-# Fig 11a's 27300 rpm of rotor2 is 40950), so that each is measured where it is named.
+# Fig 11a's 27300 rpm of rotor2 is 40950, Fig 11c's 20400 is 30600), so that each is measured
+# where it is named; every study with a named local bifurcation has a branch (Figs 10a/11a,
+# 10b/11b, 10c/11c, 14a, 15a, 16a), the nonlinear-support ones at 4096 steps per revolution.
 orbits:
   studies:
     linrub_kc_high: {}
     linrub_kc_low: {}
     norub_g1_c1um: {steps_per_revolution: 4096, rpm_step: 1800.0, extra_rpm: [14400.0, 40950.0]}
     nlrub_r15_c1um: {steps_per_revolution: 4096, rpm_step: 1800.0, extra_rpm: [21000.0]}
+    norub_g1_c10um: {steps_per_revolution: 4096, rpm_step: 1800.0, extra_rpm: [9450.0]}
+    norub_g2_c1um: {steps_per_revolution: 4096, rpm_step: 1800.0, extra_rpm: [30600.0]}
   rpm_step: 600.0
   locate_tol_rpm: 10.0
