@@ -218,7 +218,7 @@ class EngineOrbits:
             if rest > 0:
                 parts.append(advance(system, st, rest, dofs).rec_q)
             q = np.concatenate(parts)
-            period = float(system.forcing_period()) * 2.0 * np.pi / system.reference_omega
+            period = forcing_period_steps(system) * system.dt
             lines = {dof: off_harmonic_line(q[:, i], system.dt, period) for i, dof in enumerate(dofs)}
             self._longer[key] = LongerTest(lyap, lines, len(q) / system.steps_per_revolution)
         return self._longer[key]

@@ -65,7 +65,9 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
     verdict = [stability(pt.multipliers) if pt.converged else "not converged" for pt in points]
     settled = [orbits.settled_if_run(pt.parameter) for pt in points]
     sig = orbits.lyapunov_sigmas
-    longer = [orbits.longer_test(pt.parameter) if _undecided(pt, st, sig) else None for pt, st in zip(points, settled)]
+    # the longer test where shooting and the settled state's exponent leave a speed undecided
+    longer = [orbits.longer_test(pt.parameter) if st is not None and orbit_state(pt, v, st, sig) == ORBIT_STATES[4]
+              else None for pt, v, st in zip(points, verdict, settled)]
     ds_state = [orbit_state(pt, v, st, sig, lt) for pt, v, st, lt in zip(points, verdict, settled, longer)]
     ds = xr.Dataset(coords={
         "rpm": ("rpm", np.asarray(rpms, float), {"units": "rpm",
@@ -191,14 +193,6 @@ def orbit_state(point, stability_verdict: str, settled, sigmas: float, longer=No
             if lyap.exponent >= -sigmas * lyap.standard_error:
                 return ORBIT_STATES[6]
     return ORBIT_STATES[4]
-
-
-def _undecided(point, settled, sigmas: float) -> bool:
-    """Whether neither shooting nor the settled state's exponent decides a branch point."""
-    if point.converged or settled is None:
-        return False
-    state, _, lyap = settled
-    return state is not None and not lyap.positive(sigmas)
 
 
 def branch_points(branch: xr.Dataset, speed_factor: float = 1.0) -> list:
