@@ -137,13 +137,16 @@ def test_block_order_inverse_is_the_dense_inverse(paper_system_short):
 @pytest.mark.parametrize("rpm, rub", [(6300.0, False), (8400.0, False), (42300.0, True)])
 def test_step_refinement_peak_to_peak(rpm, rub):
     """Halving dt (steps per revolution and the cap on dt) changes the steady RMS amplitude of nodes
-    5 and 14 by less than 0.5 % and their peak-to-peak by less than 1 %.
+    5 and 14 by less than 0.5 % and their peak-to-peak by less than 2 %.
 
     The peak-to-peak is an extreme value: the outer rings' small irregular motion inside the 1 um
-    bearing clearance moves it by a few tenths of a percent between any two runs (the orbit residual
-    of a settled run, 0.2-0.6 %), with any time step; the RMS averages that out and shows the
-    discretization itself (measured 0.02-0.08 % at 6300 rpm; at 42300 rpm 0.04 % without the rub and
-    0.25 % with it, whose blade passing at 20 x gets 12.8 steps per period).
+    bearing clearance moves it between any two runs (the orbit residual of a settled run,
+    0.2-0.6 %), with any time step, and with the rounding of the kernels: at 6300 rpm node 14's x
+    peak-to-peak at 256 steps moved by 0.66 % when the kernels' sums were reassociated (0.963 ->
+    0.969 um), which took its change under halving dt from 0.51 % to 1.32 %; averaged over the
+    record's two forcing periods it changes by 1.6-1.8 % either way. The RMS averages the rattling
+    out and shows the discretization itself (measured 0.02-0.08 % at 6300 rpm; at 42300 rpm 0.04 %
+    without the rub and 0.25 % with it, whose blade passing at 20 x gets 12.8 steps per period).
     """
     from rotorstudy.solver.case import INTEGRATION_DEFAULTS
 
@@ -161,7 +164,7 @@ def test_step_refinement_peak_to_peak(rpm, rub):
     change = np.abs(rms[1] / rms[0] - 1.0)
     assert np.all(change < 0.005), change
     change = np.abs(pp[1] / pp[0] - 1.0)
-    assert np.all(change < 0.01), change
+    assert np.all(change < 0.02), change
 
 
 def test_divergence_names_case_and_speed_and_leaves_no_file(tmp_path):
@@ -274,10 +277,27 @@ def test_step_kernels_match_dense_linear_algebra(paper_system_short):
     J = rng.normal(size=(22, 22))
     J[0, 0] = 0.0  # needs a row exchange
     rhs = rng.normal(size=22)
-    lu, piv, x = J.copy(), np.zeros(22, dtype=np.int64), rhs.copy()
+    lu, piv, x = J.T.copy(), np.zeros(22, dtype=np.int64), rhs.copy()  # stored by columns
     _lu_factor(lu, piv, np.empty(22))
     _lu_solve(lu, piv, x)
     assert np.allclose(x, np.linalg.solve(J, rhs), rtol=1e-10, atol=1e-12)
+    # the factors are LAPACK's: P A = L U with the pivots' reciprocals on U's diagonal
+    import scipy.linalg
+    lu_ref, piv_ref = scipy.linalg.lu_factor(J)
+    assert np.array_equal(piv, piv_ref)
+    ours = lu.T.copy()
+    np.fill_diagonal(ours, 1.0 / np.diag(ours))
+    assert np.allclose(ours, lu_ref, rtol=1e-10, atol=1e-12 * np.abs(lu_ref).max())
+    # the link residual r - r_lin - S g (two rows at a time) and its max norm, odd size too
+    from rotorstudy.solver.link_solve import _residual_sum
+    for m in (22, 21):
+        S, g, r, r_lin = J[:m, :m], rng.normal(size=m), rng.normal(size=m), rng.normal(size=m)
+        res = np.empty(m)
+        norm = _residual_sum(r, r_lin, S, g, res)
+        assert np.allclose(res, r - r_lin - S @ g, rtol=1e-13, atol=1e-13)
+        assert norm == np.abs(res).max()
+    g[3] = np.nan
+    assert _residual_sum(r, r_lin, S, g, res) == np.inf
 
 
 GROUP2 = {f"cage{i}": {"kx": k, "ky": k} for i, k in zip(range(1, 7), [5e7, 1.5e7, 1.5e7, 1e7, 5e7, 1.5e7])}

@@ -15,6 +15,7 @@ the new point, which also measures ``theta``.
 """
 from __future__ import annotations
 
+import math
 from collections import namedtuple
 
 import numpy as np
@@ -60,85 +61,111 @@ def _gather(q, dof_a, dof_b, out):
 
 
 @njit(cache=True, fastmath={"contract"}, _nrt=False)
-def _lu_factor(a, piv, work):
-    """In-place LU with partial pivoting of a small dense matrix (``work``: length n).
+def _lu_factor(at, piv, work):
+    """In-place LU with partial pivoting of a small dense matrix stored by columns.
 
-    The pivot row is copied to ``work`` and the rows are updated through
-    views indexed from 0, so that the inner loops are unit-stride, free of
-    aliasing and of Numba's negative-index code.
+    ``at[j]`` is column ``j`` of the matrix (``at`` is its transpose in C order), so that the
+    elimination (LAPACK's ``getf2``: pivot search down a column, multipliers scaled in it, the
+    trailing columns updated by it) and both triangular solves of :func:`_lu_solve` run along
+    contiguous columns. On return ``at[j, j + 1:]`` holds the multipliers of ``L`` (unit
+    diagonal), ``at[j, :j]`` and ``at[j, j]`` column ``j`` of ``U`` with the *reciprocal* of
+    its pivot on the diagonal (a multiplication in the solve, not a division on its critical
+    path); ``inf`` there for a zero pivot. ``piv[k]`` is the row exchanged with row ``k``.
+    ``work`` (length n) holds the current column's multipliers during its updates.
     """
-    n = a.shape[0]
+    n = at.shape[0]
     for k in range(n):
-        below = a[k:, k]
-        p = 0
-        big = abs(below[0])
-        for i in range(1, n - k):
-            v = abs(below[i])
+        col = at[k]
+        p = k
+        big = abs(col[k])
+        for i in range(k + 1, n):
+            v = abs(col[i])
             if v > big:
                 big = v
                 p = i
-        p += k
         piv[k] = p
         if p != k:
-            rk = a[k]
-            rp = a[p]
-            for j in range(n):
-                tmp = rk[j]
-                rk[j] = rp[j]
-                rp[j] = tmp
-        d = a[k, k]
+            for c in range(n):
+                cc = at[c]
+                tmp = cc[k]
+                cc[k] = cc[p]
+                cc[p] = tmp
+        d = col[k]
         if d == 0.0:
+            col[k] = math.inf
             continue
         inv = 1.0 / d
+        col[k] = inv
+        mult = col[k + 1:]  # views indexed from 0: unit-stride loops without wraparound code
         m = n - k - 1
-        pivot_row = a[k, k + 1:]
-        for jj in range(m):
-            work[jj] = pivot_row[jj]
-        for i in range(k + 1, n):
-            f = a[i, k] * inv
-            a[i, k] = f
-            row = a[i, k + 1:]
-            for jj in range(m):
-                row[jj] -= f * work[jj]
+        for i in range(m):
+            v = mult[i] * inv
+            mult[i] = v
+            work[i] = v  # a copy the updates read: provably apart from the columns they write
+        for c in range(k + 1, n):
+            target = at[c, k + 1:]
+            f = at[c, k]
+            for i in range(m):
+                target[i] -= f * work[i]
 
 
-@njit(cache=True, fastmath={"reassoc", "contract"}, _nrt=False)
-def _lu_solve(a, piv, b):
-    """Solve in place with the factors of :func:`_lu_factor`."""
-    n = a.shape[0]
+@njit(cache=True, fastmath={"contract"}, _nrt=False)
+def _lu_solve(at, piv, b):
+    """Solve ``A x = b`` in place with the column-stored factors of :func:`_lu_factor`:
+    both substitutions by columns (one unit-stride multiply-add sweep per column; the
+    critical path a multiply-add per column, not a dot product's sum per row)."""
+    n = at.shape[0]
     for k in range(n):
         p = piv[k]
         if p != k:
             tmp = b[k]
             b[k] = b[p]
             b[p] = tmp
-    for i in range(n):
-        row = a[i]
-        acc = 0.0
-        for j in range(i):
-            acc += row[j] * b[j]
-        b[i] -= acc
-    for i in range(n - 1, -1, -1):
-        tail = a[i, i + 1:]  # views indexed from 0: no wraparound code in the loop
-        x = b[i + 1:]
-        acc = 0.0
-        for j in range(n - 1 - i):
-            acc += tail[j] * x[j]
-        b[i] = (b[i] - acc) / a[i, i]
+    for j in range(n - 1):
+        bj = b[j]
+        mult = at[j, j + 1:]
+        tail = b[j + 1:]
+        for i in range(n - 1 - j):
+            tail[i] -= mult[i] * bj
+    for j in range(n - 1, -1, -1):
+        col = at[j]
+        bj = b[j] * col[j]
+        b[j] = bj
+        for i in range(j):
+            b[i] -= col[i] * bj
 
 
 @njit(cache=True, fastmath={"reassoc", "contract"}, _nrt=False)
+def _matvec(S, x, out):
+    """``out = S x`` for a small dense ``S``, two rows at a time (a load of ``x`` serves both)."""
+    m = S.shape[0]
+    nc = x.shape[0]
+    for i in range(0, m - 1, 2):
+        r0 = S[i]
+        r1 = S[i + 1]
+        a0 = 0.0
+        a1 = 0.0
+        for j in range(nc):
+            a0 += r0[j] * x[j]
+            a1 += r1[j] * x[j]
+        out[i] = a0
+        out[i + 1] = a1
+    if m % 2 == 1:
+        r0 = S[m - 1]
+        a0 = 0.0
+        for j in range(nc):
+            a0 += r0[j] * x[j]
+        out[m - 1] = a0
+
+
+@njit(cache=True, _nrt=False)
 def _residual_sum(r, r_lin, S, g, res):
     """``res = r - r_lin - S g``; returns max ``|res|`` (inf if any is not finite)."""
-    m2 = r.shape[0]
+    _matvec(S, g, res)
     norm = 0.0
     nan = False
-    for i in range(m2):
-        row = S[i]
-        acc = 0.0
-        for j in range(m2):
-            acc += row[j] * g[j]
-        v = r[i] - r_lin[i] - acc
+    for i in range(r.shape[0]):
+        v = r[i] - r_lin[i] - res[i]
         res[i] = v
         av = abs(v)
         if av > norm:
@@ -184,20 +211,26 @@ def _affine_product(b, S, x, out):
 
 @njit(cache=True, _nrt=False)
 def _newton_matrix(S, kmat, dmat, cv, jac, piv, work):
-    """Factor ``J = dR/dr = I + S blockdiag(kmat + cv dmat)`` in place into ``jac``."""
+    """Factor ``J = dR/dr = I + S blockdiag(kmat + cv dmat)`` in place into ``jac``, stored by
+    columns (``jac[c]`` is column ``c`` of ``J``, :func:`_lu_factor`)."""
     m2 = S.shape[0]
     nl = kmat.shape[0]
-    for i in range(m2):
-        s_row = S[i]
-        j_row = jac[i]
-        for l in range(nl):
-            sx = s_row[2 * l]
-            sy = s_row[2 * l + 1]
-            k = kmat[l]
-            d = dmat[l]
-            j_row[2 * l] = sx * (k[0, 0] + cv * d[0, 0]) + sy * (k[1, 0] + cv * d[1, 0])
-            j_row[2 * l + 1] = sx * (k[0, 1] + cv * d[0, 1]) + sy * (k[1, 1] + cv * d[1, 1])
-        j_row[i] += 1.0
+    for l in range(nl):
+        k = kmat[l]
+        d = dmat[l]
+        w00 = k[0, 0] + cv * d[0, 0]
+        w01 = k[0, 1] + cv * d[0, 1]
+        w10 = k[1, 0] + cv * d[1, 0]
+        w11 = k[1, 1] + cv * d[1, 1]
+        cx = jac[2 * l]  # columns 2l, 2l+1: S[:, 2l:2l+2] times the link's block
+        cy = jac[2 * l + 1]
+        for i in range(m2):
+            sx = S[i, 2 * l]
+            sy = S[i, 2 * l + 1]
+            cx[i] = sx * w00 + sy * w10
+            cy[i] = sx * w01 + sy * w11
+        cx[2 * l] += 1.0
+        cy[2 * l + 1] += 1.0
     _lu_factor(jac, piv, work)
 
 
