@@ -67,6 +67,55 @@ def _sommerfeld_series(eps, ca, sa, cb, sb, length):
     return icc, ics, iss
 
 
+#: where a series term's factor ``(k+1)(k+2)/2 eps^k`` falls below this, the rest of the series
+#: (moments at most the interval's length, terms shrinking by ``eps (k+3)/(k+1) <= 0.1``) is below
+#: a hundredth of the rounding of its sum: the half-film series stops there
+_SERIES_STOP = 1.0e-17
+
+
+@njit(cache=True)
+def _half_film_series(eps, crel, srel):
+    """:func:`_sommerfeld_series` on the film half ``[rel - pi/2, rel + pi/2]`` (small eps),
+    stopped where its terms no longer count (:data:`_SERIES_STOP`).
+
+    On that interval ``cos(a) = -cos(b) = srel`` and ``sin(b) = -sin(a) = crel``, so the
+    boundary terms of the moment recurrence vanish for even powers: the even moments are the
+    constants ``C_0 = pi``, ``C_(k+2) = (k+1)/(k+2) C_k``, the odd ones
+    ``C_1 = 2 crel``, ``C_(k+2) = 2 crel srel^(k+1)/(k+2) + (k+1)/(k+2) C_k``, and only odd
+    ``k`` add to ``I_cs`` (``2 srel^(k+2)/(k+2)`` times the term's factor). The terms are taken
+    in pairs (``k`` even, then odd) up to the same 16 as the general series.
+    """
+    s2 = srel * srel
+    c_even = math.pi  # C_k, k even
+    c_odd = 2.0 * crel  # C_(k+1)
+    sp = s2  # srel^(k+2), k even
+    icc = 0.0
+    ics = 0.0
+    iss = 0.0
+    ek = 1.0
+    for m in range(8):
+        k = 2 * m
+        t = _SERIES_COEF[k] * ek
+        nxt = (k + 1) * _SERIES_INV[k] * c_even
+        icc += t * nxt
+        iss += t * (c_even - nxt)
+        c_even = nxt
+        ek *= eps
+        # k + 1 (odd)
+        inv = _SERIES_INV[k + 1]
+        t = _SERIES_COEF[k + 1] * ek
+        nxt = 2.0 * crel * sp * inv + (k + 2) * inv * c_odd
+        icc += t * nxt
+        iss += t * (c_odd - nxt)
+        ics += 2.0 * t * srel * sp * inv
+        sp *= s2
+        c_odd = nxt
+        ek *= eps
+        if t < _SERIES_STOP:
+            break
+    return icc, ics, iss
+
+
 @njit(cache=True)
 def _integrals_from_g1(eps, ca, sa, cb, sb, g1):
     """``I_cc, I_cs, I_ss`` over ``[a, b]`` from ``G1 = int 1/(1 - eps cos)`` (eps >= 0.05).
@@ -125,7 +174,7 @@ def half_film_integrals(eps, crel, srel):
     ca, sa = srel, -crel  # a = rel - pi/2
     cb, sb = -srel, crel  # b = rel + pi/2
     if eps < 0.05:
-        return _sommerfeld_series(eps, ca, sa, cb, sb, math.pi)
+        return _half_film_series(eps, crel, srel)
     root = math.sqrt(1.0 - eps * eps)
     # the four reciprocals from one division: w(a) w(b) = 1 - eps^2 srel^2
     wa = 1.0 - eps * ca
