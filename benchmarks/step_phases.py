@@ -158,7 +158,7 @@ def step_work(system, per_step: dict, r, phase) -> dict:
             k = int(p[bearing.N_ROLLING])
             c0, s0 = phase[l]
             x, y = r[2 * l], r[2 * l + 1]
-            d = (c0 * x + s0 * y) * L.dirs[l, :k, 0] + (c0 * y - s0 * x) * L.dirs[l, :k, 1] - p[bearing.CLEARANCE]
+            d = (c0 * x + s0 * y) * L.dirs[l, 0, :k] + (c0 * y - s0 * x) * L.dirs[l, 1, :k] - p[bearing.CLEARANCE]
             elements += k
             contact += int(np.sum(d > 0))
     n_sfd = int(np.sum(L.kinds == sfd.KIND))

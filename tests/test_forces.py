@@ -48,6 +48,26 @@ def test_sfd_matches_quadrature_of_positive_pressure(eps, phi, vx, vy):
     assert np.linalg.norm(f - ref) <= 1e-6 * np.linalg.norm(ref) + 1e-12
 
 
+@pytest.mark.parametrize("eps", [0.0, 1e-6, 3e-4, 0.013, 0.03, 0.0499])
+def test_sfd_small_eccentricity_series_matches_the_general_series_and_quadrature(eps):
+    """Below eps 0.05 the film integrals come from the half film's own series, stopped where its
+    terms no longer count: the same sums as the general 16-term series over that interval (to
+    rounding), and the force the quadrature of the positive pressure gives."""
+    from rotorstudy.forces.sfd import _half_film_series, _sommerfeld_series
+
+    C = SFD["clearance"]
+    for rel in np.linspace(-math.pi, math.pi, 13):
+        c, s = math.cos(rel), math.sin(rel)
+        ours = np.array(_half_film_series(eps, c, s))
+        general = np.array(_sommerfeld_series(eps, s, -c, -s, c, math.pi))
+        assert np.abs(ours - general).max() <= 1e-15 * np.abs(general).max()
+        x, y = eps * C * math.cos(0.3), eps * C * math.sin(0.3)
+        vx, vy = 0.05 * math.cos(0.3 + rel), 0.05 * math.sin(0.3 + rel)
+        f = np.array(sfd_force(x, y, vx, vy, **SFD))
+        ref = np.array(sfd_force_reference(x, y, vx, vy, **SFD))
+        assert np.linalg.norm(f - ref) <= 1e-9 * np.linalg.norm(ref)
+
+
 @settings(max_examples=200, deadline=None)
 @given(eps=st.floats(0.0, 0.97), phi=st.floats(-4, 4), vx=st.floats(-1, 1), vy=st.floats(-1, 1))
 def test_sfd_never_does_positive_work(eps, phi, vx, vy):
@@ -121,6 +141,23 @@ def test_bearing_kernel_matches_reference_and_pushes_back(x, y, t, roller):
     ref = np.array(bearing_force_reference(x, y, t, **p))
     assert np.allclose(f, ref, rtol=1e-10, atol=1e-9)
     assert f @ np.array([x, y]) <= 1e-12  # the force on the rotor points back towards the centre
+
+
+@settings(max_examples=100, deadline=None)
+@given(x=um, y=um, angle=st.floats(-4, 4))
+def test_ball_sums_branch_free_match_the_contact_loop(x, y, angle):
+    """The ball law's branch-free sums (every element, ``max(d, 0)``) are the general contact
+    loop's (only elements in contact, ``exp((e - 1) log d)``) at exponent 3/2, to rounding."""
+    from rotorstudy.forces.bearing import _ball_sums, _contact_sums
+    from rotorstudy.forces.common import element_directions
+
+    t = element_directions(18)
+    cx = math.cos(angle) * x + math.sin(angle) * y
+    cy = math.cos(angle) * y - math.sin(angle) * x
+    ball = np.array(_ball_sums(cx, cy, t[0], t[1], t[2], t[3], t[4], 18, 1e-6))
+    general = np.array(_contact_sums(cx, cy, t[0], t[1], t[2], t[3], t[4], 18, 1e-6, 1.5))
+    scale = np.abs(general).max()
+    assert np.abs(ball - general).max() <= 1e-13 * scale + (0.0 if scale > 0 else 1e-300)
 
 
 @settings(max_examples=50, deadline=None)

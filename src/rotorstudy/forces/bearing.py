@@ -28,23 +28,12 @@ def link_force(x, y, c0, s0, dirs, l, p):
     return fx, fy, kxx, kxy, kxy, kyy
 
 
-@njit(cache=True)
-def _stiffness_factor(d, exponent):
-    """``d**(exponent - 1)`` for ``d > 0``, so that the load is ``c_b d * factor`` and the
-    contact stiffness ``exponent c_b factor`` with no division: ``sqrt(d)`` for the
-    ball law (3/2), else ``exp((exponent - 1) log d)`` (half the cost of ``pow``
-    here; relative error ~1e-15)."""
-    if exponent == 1.5:
-        return math.sqrt(d)
-    return math.exp((exponent - 1.0) * math.log(d))
-
-
 @njit(cache=True, _nrt=False)
 def bearing_at_phase(x, y, c0, s0, dirs, row, n_rolling, c_b, clearance, exponent):
     """:func:`bearing_kernel` with the first element's direction ``(c0, s0)`` given.
 
     The sums run in the cage frame (turned by the cage angle), where element
-    ``j`` lies along the fixed table ``dirs[row, j]``
+    ``j`` lies along the fixed table ``dirs[row, :, j]``
     (:func:`element_directions`): its deflection is ``X C_j + Y S_j - clearance``
     with ``(X, Y)`` the displacement in that frame, two multiply-adds and no
     trig call per element; the totals are turned back once. The table and
@@ -53,25 +42,66 @@ def bearing_at_phase(x, y, c0, s0, dirs, row, n_rolling, c_b, clearance, exponen
     cx = c0 * x + s0 * y  # displacement in the cage frame
     cy = c0 * y - s0 * x
     table = dirs[row]  # a view: no reference counting here (_nrt=False), plain indices below
+    if exponent == 1.5:
+        fx, fy, kxx, kxy, kyy = _ball_sums(cx, cy, table[0], table[1], table[2], table[3], table[4], n_rolling,
+                                           clearance)
+        fx *= c_b
+        fy *= c_b
+        k = exponent * c_b
+    else:
+        fx, fy, kxx, kxy, kyy = _contact_sums(cx, cy, table[0], table[1], table[2], table[3], table[4], n_rolling,
+                                              clearance, exponent)
+        fx *= c_b
+        fy *= c_b
+        k = exponent * c_b
+    gx, gy, axx, axy, ayx, ayy = to_fixed_frame(c0, s0, fx, fy, k * kxx, k * kxy, k * kxy, k * kyy)
+    return gx, gy, axx, axy, ayy
+
+
+@njit(cache=True, fastmath={"reassoc", "contract"}, _nrt=False)
+def _ball_sums(cx, cy, tc, ts, tcc, tcs, tss, n, clearance):
+    """The ball law's (3/2) sums over the elements in the cage frame, per unit ``c_b``:
+    ``-sum d^(3/2) (C, S)`` and ``sum d^(1/2) (C^2, CS, S^2)`` over the elements with
+    ``d = cx C + cy S - clearance > 0``. No branch: an element out of contact has
+    ``max(d, 0) = 0`` and adds zero, so the loop vectorizes (square roots and all)."""
     fx = 0.0
     fy = 0.0
     kxx = 0.0
     kxy = 0.0
     kyy = 0.0
-    for j in range(n_rolling):
-        e = table[j]
-        d = cx * e[0] + cy * e[1] - clearance
+    for j in range(n):
+        d = max(cx * tc[j] + cy * ts[j] - clearance, 0.0)
+        h = math.sqrt(d)
+        p = h * d
+        fx -= p * tc[j]
+        fy -= p * ts[j]
+        kxx += h * tcc[j]
+        kxy += h * tcs[j]
+        kyy += h * tss[j]
+    return fx, fy, kxx, kxy, kyy
+
+
+@njit(cache=True, _nrt=False)
+def _contact_sums(cx, cy, tc, ts, tcc, tcs, tss, n, clearance, exponent):
+    """:func:`_ball_sums` for any exponent: ``-sum d^e (C, S)`` and ``sum d^(e-1) (C^2, CS,
+    S^2)``; the power only for the elements in contact (``exp((e-1) log d)``: half the cost
+    of ``pow`` here, relative error ~1e-15)."""
+    fx = 0.0
+    fy = 0.0
+    kxx = 0.0
+    kxy = 0.0
+    kyy = 0.0
+    for j in range(n):
+        d = cx * tc[j] + cy * ts[j] - clearance
         if d > 0.0:
-            h = c_b * _stiffness_factor(d, exponent)
+            h = math.exp((exponent - 1.0) * math.log(d))
             p = h * d
-            fx -= p * e[0]
-            fy -= p * e[1]
-            k = exponent * h
-            kxx += k * e[2]
-            kxy += k * e[3]
-            kyy += k * e[4]
-    gx, gy, axx, axy, ayx, ayy = to_fixed_frame(c0, s0, fx, fy, kxx, kxy, kxy, kyy)
-    return gx, gy, axx, axy, ayy
+            fx -= p * tc[j]
+            fy -= p * ts[j]
+            kxx += h * tcc[j]
+            kxy += h * tcs[j]
+            kyy += h * tss[j]
+    return fx, fy, kxx, kxy, kyy
 
 
 @njit(cache=True)
@@ -102,7 +132,7 @@ def bearing_kernel(x, y, cage_angle, n_rolling, c_b, clearance, exponent):
 
     The integrator calls :func:`bearing_at_phase` with a stored direction table.
     """
-    dirs = element_directions(n_rolling).reshape(1, n_rolling, 5)
+    dirs = element_directions(n_rolling).reshape(1, 5, n_rolling)
     return bearing_at_phase(x, y, math.cos(cage_angle), math.sin(cage_angle), dirs, 0,
                             n_rolling, c_b, clearance, exponent)
 

@@ -44,16 +44,17 @@ def cos_sin(angle):
 @njit(cache=True)
 def element_directions(n):
     """Table of the element directions ``2 pi j / n`` (``j = 0 .. n-1``) in the cage
-    (or blade) frame: columns ``cos, sin, cos^2, cos sin, sin^2``, shape (n, 5)."""
-    out = np.empty((n, 5))
+    (or blade) frame: rows ``cos, sin, cos^2, cos sin, sin^2``, shape (5, n) (a row a
+    quantity, so that a loop over the elements reads each one unit-stride and vectorizes)."""
+    out = np.empty((5, n))
     for j in range(n):
         c = math.cos(TWO_PI * j / n)
         s = math.sin(TWO_PI * j / n)
-        out[j, 0] = c
-        out[j, 1] = s
-        out[j, 2] = c * c
-        out[j, 3] = c * s
-        out[j, 4] = s * s
+        out[0, j] = c
+        out[1, j] = s
+        out[2, j] = c * c
+        out[3, j] = c * s
+        out[4, j] = s * s
     return out
 
 

@@ -11,7 +11,7 @@ sends each link to its kind: the compiled dispatch below (:func:`link_phases`,
 ``params[l, :]``
     the kind's row (its ``link_row``; layouts named in its module) and column
     ``PHASE_SOURCE``, set by :func:`share_phases`.
-``dirs[l, j, :]`` (built by :func:`direction_table`)
+``dirs[l, :, j]`` (built by :func:`direction_table`)
     ``cos, sin, cos^2, cos sin, sin^2`` of ``2 pi j / n``: rolling element or
     blade ``j`` in the frame of the first one.
 
@@ -60,12 +60,12 @@ def share_phases(codes: np.ndarray, params: np.ndarray) -> None:
 
 
 def direction_table(codes: np.ndarray, params: np.ndarray) -> np.ndarray:
-    """``dirs[l, j]``: :func:`element_directions` of each bearing and rub, shape (L, n_max, 5)."""
+    """``dirs[l, :, j]``: :func:`element_directions` of each bearing and rub, shape (L, 5, n_max)."""
     counts = [element_count(k, p) for k, p in zip(codes, params)]
-    dirs = np.zeros((len(counts), max(counts, default=0) or 1, 5))
+    dirs = np.zeros((len(counts), 5, max(counts, default=0) or 1))
     for l, n in enumerate(counts):
         if n:
-            dirs[l, :n] = element_directions(n)
+            dirs[l, :, :n] = element_directions(n)
     return dirs
 
 
@@ -110,7 +110,7 @@ def link_forces(r, rd, phase, kinds, params, omegas, dirs, g, kmat, dmat):
     params : float array (L, N_PARAMS)
     omegas : float array
         Spool speeds, rad/s (their signs set the rubs' friction sense).
-    dirs : float array (L, n_max, 5)
+    dirs : float array (L, 5, n_max)
         Element direction table (:func:`direction_table`).
     g : ndarray (2 L,), out
         Force on the first body of each link, N.

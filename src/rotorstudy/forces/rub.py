@@ -35,7 +35,7 @@ def link_force(x, y, c0, s0, dirs, l, p, omegas):
 def rub_at_phase(x, y, c0, s0, dirs, row, n_blades, k_c, friction, gap, depth, half_width,
                  c_zone, s_zone, cos_half_width, spin_sign):
     """:func:`rub_kernel` with the first blade's direction ``(c0, s0)`` given (blade
-    ``j`` turned from it by ``dirs[row, j]``), the deformation centre as
+    ``j`` turned from it by ``dirs[row, :, j]``), the deformation centre as
     ``(c_zone, s_zone) = (cos, sin)(angle)`` and ``cos_half_width = cos(half_width)``.
 
     As in :func:`bearing_at_phase` the sums run in the frame of the first
@@ -54,8 +54,8 @@ def rub_at_phase(x, y, c0, s0, dirs, row, n_blades, k_c, friction, gap, depth, h
     kyy = 0.0
     table = dirs[row]
     for j in range(n_blades):
-        c = table[j, 0]
-        s = table[j, 1]
+        c = table[0, j]
+        s = table[1, j]
         g = gap
         if depth > 0.0:
             dot = c * zx + s * zy
@@ -97,7 +97,7 @@ def rub_kernel(x, y, blade_angle, n_blades, k_c, friction, gap, depth, angle, ha
 
     The integrator calls :func:`rub_at_phase` with stored tables and constants.
     """
-    dirs = element_directions(n_blades).reshape(1, n_blades, 5)
+    dirs = element_directions(n_blades).reshape(1, 5, n_blades)
     return rub_at_phase(x, y, math.cos(blade_angle), math.sin(blade_angle), dirs, 0, n_blades, k_c, friction, gap,
                         depth, half_width, math.cos(angle), math.sin(angle), math.cos(half_width), spin_sign)
 

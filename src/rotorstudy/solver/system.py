@@ -39,7 +39,7 @@ class LinkTable:
     dof_a: np.ndarray  # (2L,)
     dof_b: np.ndarray  # (2L,)
     bound: np.ndarray  # (2L,)
-    dirs: np.ndarray  # (L, n_max, 5) element direction tables (forces.links.direction_table)
+    dirs: np.ndarray  # (L, 5, n_max) element direction tables (forces.links.direction_table)
 
     @property
     def n(self) -> int:
