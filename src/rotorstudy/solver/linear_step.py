@@ -247,7 +247,9 @@ def harmonic_columns(blk_inv, starts, exc_dofs):
 @njit(cache=True, fastmath={"reassoc", "contract"}, _nrt=False)
 def _fused_history(starts, blocks, uw, q, c_q, q_force, out):
     """``out = H_M u' + H_C w' - c_q q0 + q_force`` by blocks (:func:`fused_history_operator`);
-    ``uw`` holds ``u'`` and ``w'`` as rows (2, n), so that both products are unit-stride."""
+    ``uw`` holds ``u'`` and ``w'`` as rows (2, n), so that both products are unit-stride.
+    Two rows at a time: each load of ``u'`` and ``w'`` serves two rows (0.97 -> 0.70 us on the
+    reduced paper engine, AMD EPYC)."""
     for b in range(starts.shape[0] - 1):
         s0 = starts[b]
         nb = starts[b + 1] - s0
@@ -255,13 +257,26 @@ def _fused_history(starts, blocks, uw, q, c_q, q_force, out):
         hc = blocks[b, 1]
         u = uw[0, s0:s0 + nb]
         w = uw[1, s0:s0 + nb]
-        for i in range(nb):
-            rm = hm[i]
-            rc = hc[i]
-            acc = 0.0
+        for i in range(0, nb - 1, 2):
+            m0 = hm[i]
+            c0 = hc[i]
+            m1 = hm[i + 1]
+            c1 = hc[i + 1]
+            a0 = 0.0
+            a1 = 0.0
             for j in range(nb):
-                acc += rm[j] * u[j] + rc[j] * w[j]
-            out[s0 + i] = acc - c_q * q[s0 + i] + q_force[s0 + i]
+                a0 += m0[j] * u[j] + c0[j] * w[j]
+                a1 += m1[j] * u[j] + c1[j] * w[j]
+            out[s0 + i] = a0 - c_q * q[s0 + i] + q_force[s0 + i]
+            out[s0 + i + 1] = a1 - c_q * q[s0 + i + 1] + q_force[s0 + i + 1]
+        if nb % 2 == 1:
+            i = nb - 1
+            m0 = hm[i]
+            c0 = hc[i]
+            a0 = 0.0
+            for j in range(nb):
+                a0 += m0[j] * u[j] + c0[j] * w[j]
+            out[s0 + i] = a0 - c_q * q[s0 + i] + q_force[s0 + i]
 
 
 @njit(cache=True, _nrt=False)
