@@ -45,16 +45,11 @@ def bearing_at_phase(x, y, c0, s0, dirs, row, n_rolling, c_b, clearance, exponen
     if exponent == 1.5:
         fx, fy, kxx, kxy, kyy = _ball_sums(cx, cy, table[0], table[1], table[2], table[3], table[4], n_rolling,
                                            clearance)
-        fx *= c_b
-        fy *= c_b
-        k = exponent * c_b
     else:
         fx, fy, kxx, kxy, kyy = _contact_sums(cx, cy, table[0], table[1], table[2], table[3], table[4], n_rolling,
                                               clearance, exponent)
-        fx *= c_b
-        fy *= c_b
-        k = exponent * c_b
-    gx, gy, axx, axy, ayx, ayy = to_fixed_frame(c0, s0, fx, fy, k * kxx, k * kxy, k * kxy, k * kyy)
+    k = exponent * c_b  # load c_b d^e, contact stiffness e c_b d^(e-1)
+    gx, gy, axx, axy, ayx, ayy = to_fixed_frame(c0, s0, c_b * fx, c_b * fy, k * kxx, k * kxy, k * kxy, k * kyy)
     return gx, gy, axx, axy, ayy
 
 
