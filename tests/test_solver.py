@@ -277,6 +277,11 @@ def test_step_kernels_match_dense_linear_algebra(paper_system_short):
     J = rng.normal(size=(22, 22))
     J[0, 0] = 0.0  # needs a row exchange
     rhs = rng.normal(size=22)
+    for m in (21, 7, 3):  # the substitutions' blocks of four and their remainders
+        lu, piv, x = J[:m, :m].T.copy(), np.zeros(m, dtype=np.int64), rhs[:m].copy()
+        _lu_factor(lu, piv, np.empty(m))
+        _lu_solve(lu, piv, x)
+        assert np.allclose(x, np.linalg.solve(J[:m, :m], rhs[:m]), rtol=1e-10, atol=1e-12)
     lu, piv, x = J.T.copy(), np.zeros(22, dtype=np.int64), rhs.copy()  # stored by columns
     _lu_factor(lu, piv, np.empty(22))
     _lu_solve(lu, piv, x)
