@@ -385,14 +385,15 @@ def test_fused_history_kernels_match_dense_linear_algebra(paper_system_short):
     assert np.allclose(out, expected, rtol=1e-10, atol=1e-10 * np.abs(expected).max())
 
     cols = harmonic_columns(block_inverse(A, starts), starts, sa["exc_dofs"])
-    t, coef = 1.3e-3, 0.7
+    t, coef, t1, coef1 = 1.3e-3, 0.7, 1.35e-3, 1.0
     out = np.zeros(n)
-    _add_harmonic_response(out, coef, t, sa["exc_dofs"], cols, s.exc_amp, s.exc_omega, s.exc_phase, starts)
+    _add_harmonic_response(out, coef, t, coef1, t1, sa["exc_dofs"], cols, s.exc_amp, s.exc_omega, s.exc_phase, starts)
     f = np.zeros(n)
     for (ix, iy), amp, om, ph in zip(sa["exc_dofs"], s.exc_amp, s.exc_omega, s.exc_phase):
-        f[ix] += amp * np.cos(om * t + ph)
-        f[iy] += amp * np.sin(om * t + ph)
-    expected = coef * Ainv @ f
+        for c, tt in ((coef, t), (coef1, t1)):
+            f[ix] += c * amp * np.cos(om * tt + ph)
+            f[iy] += c * amp * np.sin(om * tt + ph)
+    expected = Ainv @ f
     assert np.allclose(out, expected, rtol=1e-10, atol=1e-10 * np.abs(expected).max())
 
 

@@ -15,6 +15,7 @@ import numpy as np
 from numba import njit
 
 from ..engine.assembly import uncoupled_blocks
+from ..forces.common import cos_sin
 from .link_solve import _affine_product, _gather
 
 def alpha_parameters(rho_inf):
@@ -280,13 +281,16 @@ def _fused_history(starts, blocks, uw, q, c_q, q_force, out):
 
 
 @njit(cache=True, _nrt=False)
-def _add_harmonic_response(q_lin, coef, t, exc_dofs, exc_cols, exc_amp, exc_omega, exc_phase, starts):
-    """``q_lin += coef * A^-1 f_h(t)`` with the columns of :func:`harmonic_columns`, each over
-    the block of its DOF only."""
+def _add_harmonic_response(q_lin, coef0, t0, coef1, t1, exc_dofs, exc_cols, exc_amp, exc_omega, exc_phase, starts):
+    """``q_lin += A^-1 (coef0 f_h(t0) + coef1 f_h(t1))`` with the columns of
+    :func:`harmonic_columns`, each over the block of its DOF only: one sweep a column for both
+    instants, their ``cos``/``sin`` from the table (:func:`~rotorstudy.forces.common.cos_sin`)."""
     for e in range(exc_omega.shape[0]):
-        ph = exc_omega[e] * t + exc_phase[e]
+        c0, s0 = cos_sin(exc_omega[e] * t0 + exc_phase[e])
+        c1, s1 = cos_sin(exc_omega[e] * t1 + exc_phase[e])
+        amp = exc_amp[e]
         for k in range(2):
-            f = coef * exc_amp[e] * (np.cos(ph) if k == 0 else np.sin(ph))
+            f = amp * (coef0 * c0 + coef1 * c1) if k == 0 else amp * (coef0 * s0 + coef1 * s1)
             d = exc_dofs[e, k]
             b = 0
             while starts[b + 1] <= d:
@@ -294,7 +298,6 @@ def _add_harmonic_response(q_lin, coef, t, exc_dofs, exc_cols, exc_amp, exc_omeg
             col = exc_cols[e, k]
             for i in range(starts[b], starts[b + 1]):
                 q_lin[i] += f * col[i]
-
 
 
 @njit(cache=True, _nrt=False)
@@ -314,10 +317,8 @@ def linear_response_fused(linear, loads, af, inv1f, t_0, t1, q, uw_rows, g, g_sc
     """``q_lin = A^-1 rhs`` in the fused form, the last step's link loads left out: they are
     ``alpha_f / (1 - alpha_f) P g0``, kept in ``g_scaled`` and added with ``P g1``."""
     _fused_history(linear.blk_start, linear.blk_hist, uw_rows, q, af * inv1f, linear.q_force, q_lin)
-    _add_harmonic_response(q_lin, af * inv1f, t_0, loads.exc_dofs, loads.exc_cols, loads.exc_amp, loads.exc_omega,
-                           loads.exc_phase, linear.blk_start)
-    _add_harmonic_response(q_lin, 1.0, t1, loads.exc_dofs, loads.exc_cols, loads.exc_amp, loads.exc_omega,
-                           loads.exc_phase, linear.blk_start)
+    _add_harmonic_response(q_lin, af * inv1f, t_0, 1.0, t1, loads.exc_dofs, loads.exc_cols, loads.exc_amp,
+                           loads.exc_omega, loads.exc_phase, linear.blk_start)
     for i in range(g.shape[0]):
         g_scaled[i] = af * inv1f * g[i]
 
