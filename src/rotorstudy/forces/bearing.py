@@ -53,6 +53,14 @@ def bearing_at_phase(x, y, c0, s0, dirs, row, n_rolling, c_b, clearance, exponen
     return gx, gy, axx, axy, ayy
 
 
+@njit(cache=True, inline="always")
+def _add_element(h, d, c, s, cc, cs, ss, fx, fy, kxx, kxy, kyy):
+    """One element's share of the contact sums, ``h = d^(e-1)``: its load ``h d`` against the
+    direction ``(c, s)`` and its stiffness ``h (c^2, cs, s^2)`` (inlined into the loops)."""
+    p = h * d
+    return fx - p * c, fy - p * s, kxx + h * cc, kxy + h * cs, kyy + h * ss
+
+
 @njit(cache=True, fastmath={"reassoc", "contract"}, _nrt=False)
 def _ball_sums(cx, cy, tc, ts, tcc, tcs, tss, n, clearance):
     """The ball law's (3/2) sums over the elements in the cage frame, per unit ``c_b``:
@@ -66,13 +74,8 @@ def _ball_sums(cx, cy, tc, ts, tcc, tcs, tss, n, clearance):
     kyy = 0.0
     for j in range(n):
         d = max(cx * tc[j] + cy * ts[j] - clearance, 0.0)
-        h = math.sqrt(d)
-        p = h * d
-        fx -= p * tc[j]
-        fy -= p * ts[j]
-        kxx += h * tcc[j]
-        kxy += h * tcs[j]
-        kyy += h * tss[j]
+        fx, fy, kxx, kxy, kyy = _add_element(math.sqrt(d), d, tc[j], ts[j], tcc[j], tcs[j], tss[j], fx, fy, kxx, kxy,
+                                             kyy)
     return fx, fy, kxx, kxy, kyy
 
 
@@ -89,13 +92,8 @@ def _contact_sums(cx, cy, tc, ts, tcc, tcs, tss, n, clearance, exponent):
     for j in range(n):
         d = cx * tc[j] + cy * ts[j] - clearance
         if d > 0.0:
-            h = math.exp((exponent - 1.0) * math.log(d))
-            p = h * d
-            fx -= p * tc[j]
-            fy -= p * ts[j]
-            kxx += h * tcc[j]
-            kxy += h * tcs[j]
-            kyy += h * tss[j]
+            fx, fy, kxx, kxy, kyy = _add_element(math.exp((exponent - 1.0) * math.log(d)), d, tc[j], ts[j], tcc[j],
+                                                 tcs[j], tss[j], fx, fy, kxx, kxy, kyy)
     return fx, fy, kxx, kxy, kyy
 
 
