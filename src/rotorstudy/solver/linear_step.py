@@ -89,13 +89,25 @@ def _effective_product(indptr, indices, a_values, q, out):
         out[i] = acc
 
 
+@njit(cache=True, inline="always")
+def _harmonic_load(e, coef0, t0, coef1, t1, exc_amp, exc_omega, exc_phase):
+    """``(x, y)`` of ``coef0 f_e(t0) + coef1 f_e(t1)``, harmonic load ``e``'s
+    ``amp (cos, sin)(omega t + phase)`` at a step's two instants, N; ``cos``/``sin`` from the
+    table (:func:`~rotorstudy.forces.common.cos_sin`)."""
+    c0, s0 = cos_sin(exc_omega[e] * t0 + exc_phase[e])
+    c1, s1 = cos_sin(exc_omega[e] * t1 + exc_phase[e])
+    amp = exc_amp[e]
+    return amp * (coef0 * c0 + coef1 * c1), amp * (coef0 * s0 + coef1 * s1)
+
+
 @njit(cache=True, _nrt=False)
-def _add_harmonic_loads(rhs, coef, t, exc_dofs, exc_amp, exc_omega, exc_phase):
-    """``rhs += coef * f_h(t)``: the harmonic (unbalance) loads ``amp (cos, sin)(omega t + phase)``."""
+def _add_harmonic_loads(rhs, coef0, t0, coef1, t1, exc_dofs, exc_amp, exc_omega, exc_phase):
+    """``rhs += coef0 f_h(t0) + coef1 f_h(t1)``: the harmonic (unbalance) loads
+    (:func:`_harmonic_load`) at their DOFs."""
     for e in range(exc_omega.shape[0]):
-        ph = exc_omega[e] * t + exc_phase[e]
-        rhs[exc_dofs[e, 0]] += coef * exc_amp[e] * np.cos(ph)
-        rhs[exc_dofs[e, 1]] += coef * exc_amp[e] * np.sin(ph)
+        fx, fy = _harmonic_load(e, coef0, t0, coef1, t1, exc_amp, exc_omega, exc_phase)
+        rhs[exc_dofs[e, 0]] += fx
+        rhs[exc_dofs[e, 1]] += fy
 
 
 @njit(cache=True, _nrt=False)
@@ -282,15 +294,13 @@ def _fused_history(starts, blocks, uw, q, c_q, q_force, out):
 
 @njit(cache=True, _nrt=False)
 def _add_harmonic_response(q_lin, coef0, t0, coef1, t1, exc_dofs, exc_cols, exc_amp, exc_omega, exc_phase, starts):
-    """``q_lin += A^-1 (coef0 f_h(t0) + coef1 f_h(t1))`` with the columns of
-    :func:`harmonic_columns`, each over the block of its DOF only: one sweep a column for both
-    instants, their ``cos``/``sin`` from the table (:func:`~rotorstudy.forces.common.cos_sin`)."""
+    """``q_lin += A^-1 (coef0 f_h(t0) + coef1 f_h(t1))`` (:func:`_harmonic_load`) with the
+    columns of :func:`harmonic_columns`, each over the block of its DOF only: one sweep a column
+    for both instants."""
     for e in range(exc_omega.shape[0]):
-        c0, s0 = cos_sin(exc_omega[e] * t0 + exc_phase[e])
-        c1, s1 = cos_sin(exc_omega[e] * t1 + exc_phase[e])
-        amp = exc_amp[e]
+        fx, fy = _harmonic_load(e, coef0, t0, coef1, t1, exc_amp, exc_omega, exc_phase)
         for k in range(2):
-            f = amp * (coef0 * c0 + coef1 * c1) if k == 0 else amp * (coef0 * s0 + coef1 * s1)
+            f = fx if k == 0 else fy
             d = exc_dofs[e, k]
             b = 0
             while starts[b + 1] <= d:
@@ -307,8 +317,7 @@ def linear_rhs(linear, loads, links, af, inv1f, t_0, t1, uw, aq, g, rhs):
     with the loads at ``t1`` plus ``alpha_f / (1 - alpha_f)`` times those at ``t_0``, the last
     step's link loads ``alpha_f / (1 - alpha_f) B g0`` included."""
     _history_product(linear.h_ptr, linear.h_idx, linear.h_val, uw, aq, af * inv1f, loads.f_const, inv1f, rhs)
-    _add_harmonic_loads(rhs, af * inv1f, t_0, loads.exc_dofs, loads.exc_amp, loads.exc_omega, loads.exc_phase)
-    _add_harmonic_loads(rhs, 1.0, t1, loads.exc_dofs, loads.exc_amp, loads.exc_omega, loads.exc_phase)
+    _add_harmonic_loads(rhs, af * inv1f, t_0, 1.0, t1, loads.exc_dofs, loads.exc_amp, loads.exc_omega, loads.exc_phase)
     _add_link_loads(rhs, af * inv1f, g, links.dof_a, links.dof_b)
 
 
