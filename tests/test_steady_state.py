@@ -161,6 +161,26 @@ def test_drift_is_told_from_scatter():
     assert drifting(t[:3], 0.5 + noise[:3], tol=0.0025)
 
 
+@pytest.mark.parametrize("window, lag, nodes", [(7680, 15360, 2), (600, 1800, 3), (3, 2, 1)])
+def test_the_compiled_settle_measures_are_their_numpy_twins_to_the_bit(window, lag, nodes):
+    """The steady-state test's kernel (one pass) gives its readable twins' residuals and window
+    levels exactly, on decaying two-frequency orbits with noise (seeded); a non-finite sample
+    gives NaN."""
+    from rotorstudy.solver.simulate import _window_levels, settle_measures, settle_residuals
+
+    rng = np.random.default_rng(11)
+    t = np.arange(lag + window) * 1e-4
+    cols = [(1 + k) * 1e-5 * np.exp(-3 * t) * np.sin(300 * t + k) + 2e-6 * np.cos(77 * t) + 1e-8 * rng.normal(size=t.size)
+            for k in range(2 * nodes)]
+    h = np.stack(cols, axis=1)
+    level = np.empty(3 * h.shape[1])
+    orbit, stats = settle_measures(h, window, lag, nodes, level)
+    assert (orbit, stats) == settle_residuals(h, window, lag, nodes)
+    assert np.array_equal(level, _window_levels(h[-window:], nodes))
+    h[-1, 0] = np.nan
+    assert all(np.isnan(v) for v in settle_measures(h, window, lag, nodes, level)) and np.isnan(level).all()
+
+
 def test_history_buffer_keeps_the_last_samples():
     """The run's sample buffer, appended in slices of any size, holds what concatenating them
     and keeping the tail would (seeded)."""

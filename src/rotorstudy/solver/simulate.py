@@ -61,6 +61,7 @@ from typing import NamedTuple
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 from ..analysis.regimes import VERDICTS
 from .generalized_alpha import (BOUND_EXCEEDED, NEWTON_FAILED, NONFINITE, OK, SFD_CONTACT, LinearStructure, LinkTable,
@@ -462,6 +463,84 @@ def settle_residuals(history: np.ndarray, window: int, lag: int, n_nodes: int) -
     return float(orbit.max()), float(stats.max())
 
 
+@njit(cache=True)
+def settle_measures(history, window, lag, n_nodes, level):
+    """:func:`settle_residuals` and the last window's levels (:func:`_window_levels`) in one
+    pass over ``history`` (time first, x and y per node), the kernel of the steady-state test.
+
+    The same numbers to the bit: the maximum, minimum and mean of each column accumulated
+    row by row, in NumPy's order for a reduction along axis 0 of a C-ordered array (its
+    readable twins above; tests/test_steady_state.py). 30-50 times faster than them on a
+    window of 7680 samples and four columns, where the NumPy reductions along a short inner
+    axis cost about as much as the steps between two tests (README, Speed).
+
+    Returns ``(orbit, statistics)`` and writes the levels into ``level`` (3 x columns:
+    maximum, minimum, mean, each over its node's peak-to-peak); NaN for both and the levels
+    if a sample is not finite.
+    """
+    end = history.shape[0]
+    nc = history.shape[1]
+    per = nc // n_nodes
+    r0 = end - window
+    e0 = end - window - lag
+    # rows 0-2: the recent window's max, min, sum; 3-5: the earlier one's; 6: max |recent - earlier|
+    acc = np.empty((7, nc))
+    for j in range(nc):
+        x = history[r0, j]
+        y = history[e0, j]
+        acc[0, j] = x
+        acc[1, j] = x
+        acc[2, j] = x
+        acc[3, j] = y
+        acc[4, j] = y
+        acc[5, j] = y
+        acc[6, j] = abs(x - y)
+    for i in range(1, window):
+        rec = history[r0 + i]
+        ear = history[e0 + i]
+        for j in range(nc):
+            x = rec[j]
+            y = ear[j]
+            if x > acc[0, j]:
+                acc[0, j] = x
+            if x < acc[1, j]:
+                acc[1, j] = x
+            acc[2, j] += x
+            if y > acc[3, j]:
+                acc[3, j] = y
+            if y < acc[4, j]:
+                acc[4, j] = y
+            acc[5, j] += y
+            d = abs(x - y)
+            if d > acc[6, j]:
+                acc[6, j] = d
+    finite = True
+    for j in range(nc):
+        acc[2, j] /= window
+        acc[5, j] /= window
+        finite = finite and np.isfinite(acc[2, j]) and np.isfinite(acc[5, j])
+    if not finite:
+        level[:] = np.nan
+        return np.nan, np.nan
+    orbit = 0.0
+    stats = 0.0
+    for nd in range(n_nodes):
+        scale = 0.0
+        d_orbit = 0.0
+        d_stats = 0.0
+        for j in range(nd * per, (nd + 1) * per):
+            scale = max(scale, acc[0, j] - acc[1, j])
+            d_orbit = max(d_orbit, acc[6, j])
+            d_stats = max(d_stats, abs(acc[0, j] - acc[3, j]), abs(acc[1, j] - acc[4, j]), abs(acc[2, j] - acc[5, j]))
+        scale = max(scale, 1e-300)
+        orbit = max(orbit, d_orbit / scale)
+        stats = max(stats, d_stats / scale)
+        for k in range(3):
+            for j in range(nd * per, (nd + 1) * per):
+                level[k * nc + j] = acc[k, j] / scale
+    return orbit, stats
+
+
 #: a residual above the tolerance has stopped changing when it stays within this factor of its
 #: values two to four decay times earlier: above DECAY_RATIO x their smallest (a transient
 #: decaying at the linearised rate falls to 1/e^2 of every earlier value, and one up to nine times
@@ -637,9 +716,8 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
         recorded += n
         hist.append(rec_q, rec_v, rec_eps)
         lag = max(plan.lag, plan.lag_unit * (min(plan.lag_at(done), recorded - plan.window) // plan.lag_unit))
-        q_now = hist.last(lag + plan.window)[0]
-        orbit, stats = settle_residuals(q_now, plan.window, lag, len(nodes))
-        level = _window_levels(q_now[-plan.window:], len(nodes))
+        level = np.empty(3 * len(dofs))
+        orbit, stats = settle_measures(hist.last(lag + plan.window)[0], plan.window, lag, len(nodes), level)
         transient = done - plan.record
         if progress is not None:
             progress(max(transient, 0) / system.steps_per_revolution,
