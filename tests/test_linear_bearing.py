@@ -254,3 +254,20 @@ def test_a_textbook_rotor_on_anisotropic_linear_bearings(tmp_path, rpm, publishe
     np.testing.assert_allclose(modes.frequency_hz[:6] * 2 * np.pi, published_rad_s, rtol=1e-8)
     book_hz = {0.0: [13.16, 13.79, 40.51, 43.66, 108.1, 114.1], 4000.0: [13.10, 13.83, 38.14, 45.72, 92.87, 128.4]}[rpm]
     np.testing.assert_allclose(modes.frequency_hz[:6], book_hz, rtol=6e-4)
+
+
+def test_a_run_relinearises_bearings_whose_coefficients_follow_the_speed(tmp_path):
+    """A run's decay times (study.sweep.DecayTimes) linearise the links once, except where linear
+    bearings are: their coefficients follow the speed, so each speed's decay time is its own
+    (here it changes along the table)."""
+    from rotorstudy.solver.linearised import decay_time
+    from rotorstudy.study.sweep import DecayTimes
+
+    case = _case(_rig(tmp_path))
+    decay = DecayTimes()
+    system, taus = None, []
+    for rpm in (3000.0, 9000.0, 15000.0):
+        system = build_system(case, rpm, like=system)
+        taus.append(decay(system))
+        assert taus[-1] == decay_time(system)
+    assert len(set(taus)) == 3

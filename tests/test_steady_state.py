@@ -224,6 +224,21 @@ def _study_case(study, **integration):
     return case_from_dict(doc, study)
 
 
+@pytest.mark.parametrize("study", ["nlrub_r15_c1um", "linrub_kc_high"])
+def test_a_runs_decay_times_from_one_linearisation_are_each_speeds_own(study):
+    """A run linearises its links at the static equilibrium once (their tangent there does not
+    depend on the speed; linear bearings' coefficients do, and are linearised at every speed):
+    the decay time of each speed is the one of its own linearisation, to the bit."""
+    from rotorstudy.study.sweep import DecayTimes
+
+    case = _study_case(study)
+    decay = DecayTimes()
+    system = None
+    for rpm in (9000.0, 21000.0, 33000.0):
+        system = build_system(case, rpm, like=system)
+        assert decay(system) == decay_time(system)
+
+
 @pytest.mark.parametrize("rpm", [7800.0, 12750.0, 15450.0])
 def test_a_speed_ended_early_as_irregular_is_irregular_at_the_cap(rpm):
     """The 10 um clearance study (norub_g1_c10um, Fig 10c): from the static equilibrium the

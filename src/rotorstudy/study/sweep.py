@@ -191,6 +191,24 @@ def operating_point(case, rpm: float, name: str = "case", extra_attrs: dict | No
     return ds, system, record
 
 
+class DecayTimes:
+    """The decay time of each speed of a run (:func:`~rotorstudy.solver.linearised.decay_time`)
+    from the links linearised at the static equilibrium once: the equilibrium and the links'
+    tangent there do not depend on the speed, except for linear bearings, whose coefficients
+    follow it (then again at every speed). Linearising costs about 50 ms (its average over 4096
+    cage angles), four times the eigenvalues; a run-up of the SFD study did it at every speed."""
+
+    def __init__(self):
+        self.links = None
+
+    def __call__(self, system) -> float:
+        from ..solver.linearised import decay_time, linearised_links
+
+        if self.links is None or system.engine.linear_bearings:
+            self.links = linearised_links(system)
+        return decay_time(system, self.links)
+
+
 def run_ups(case, paths: dict, name: str = "case") -> dict:
     """Run-ups along several speed paths (reference rpm; ``paths[key]`` a list whose last speed
     is the operating point), each from the static equilibrium at its first speed and settled at
@@ -203,6 +221,7 @@ def run_ups(case, paths: dict, name: str = "case") -> dict:
         case = case_from_dict(case, name)
     engine = load_engine(case.engine_path, overrides=case.engine_overrides())
     out = {}
+    decay = DecayTimes()
 
     def follow(keys, depth, system, state, record):
         for k in keys:
@@ -214,7 +233,8 @@ def run_ups(case, paths: dict, name: str = "case") -> dict:
                 ahead.setdefault(float(paths[k][depth]), []).append(k)
         for rpm, group in ahead.items():
             at = build_system(case, rpm, engine=engine, like=system)
-            rec, end = run_operating_point(at, start_state(at) if state is None else restart_state(at, state))
+            rec, end = run_operating_point(at, start_state(at) if state is None else restart_state(at, state),
+                                           decay_time=decay(at))
             follow(group, depth + 1, at, end, rec)
 
     follow([k for k in paths if len(paths[k])], 0, None, None, None)
@@ -355,24 +375,20 @@ def sweep_chunk(case_doc: dict, rpms, first_max_transient: float, name: str,
     the steady state was reached. A speed that diverges is marked and logged, and
     the next one starts afresh from the static equilibrium.
     """
-    from ..solver.linearised import decay_time, linearised_links
-
     case = case_from_dict(dict(case_doc, name=name), name)
     engine = load_engine(case.engine_path, overrides=case.engine_overrides())
     settings = dict(REGIME_DEFAULTS, **(classification or {}))
     n_max_period = int(case.integration.record_forcing_periods) - 1
     results = _ChunkResults(len(rpms), list(case.record_nodes))
-    state = system = lin = None
+    state = system = None
+    decay = DecayTimes()
     for i, rpm in enumerate(rpms):
         t_speed = time.perf_counter()
         system = build_system(case, float(rpm), engine=engine, like=system)
         if results.sections is None:
             results.lay_out(system, len(rpms))
-            lin = linearised_links(system)
             print(f"{name}: {system.time_step_note()} at {rpm:g} rpm", flush=True)
-        elif system.engine.linear_bearings:  # their coefficients follow the speed: so does the decay time
-            lin = linearised_links(system)
-        tau = decay_time(system, lin)
+        tau = decay(system)
         state, cap = _speed_start(system, state, start, i == 0, first_max_transient, name)
         try:
             rec, state = run_operating_point(system, state, max_transient_revolutions=cap, decay_time=tau)
