@@ -782,7 +782,8 @@ def _nodes_do_not_repeat(hist: _History, plan: _Plan, n_nodes: int, tol: float) 
     test. False when the history is shorter than a lag unit and a window."""
     if hist.n < plan.lag_unit + plan.window:
         return False
-    orbit, _ = settle_residuals(hist.last(plan.lag_unit + plan.window)[0], plan.window, plan.lag_unit, n_nodes)
+    q = hist.last(plan.lag_unit + plan.window)[0]
+    orbit, _ = settle_measures(q, plan.window, plan.lag_unit, n_nodes, np.empty(3 * q.shape[1]))
     return orbit > tol
 
 
