@@ -153,3 +153,19 @@ def test_paper_routes_beside_the_located_bifurcations():
     assert row["verdict"] == "no change of this type; the orbit is stable at the branch's nearest speed"
     row = route_rows("f", "s", [dict(rpm=27000, route="fold")], changes, 1.0, (0.0, 1e5), points)[0]
     assert row["verdict"] == "outside the speeds of the branch" and row["nearest_rpm"] == 26000.0
+
+
+@pytest.mark.parametrize("n", [40, 360, 1441])
+def test_the_compiled_zero_one_correlations_are_their_numpy_twin(n):
+    """The 0-1 test's K per frequency from the kernel equals the readable NumPy twin to rounding,
+    for a regular, a random-walk and a noise signal (K near 0, between, near 1)."""
+    from rotorstudy.analysis.regimes import zero_one_correlations, zero_one_correlations_reference
+
+    rng = np.random.default_rng(3)
+    c = np.random.default_rng(0).uniform(np.pi / 5, 4 * np.pi / 5, 32)
+    for x in (np.sin(0.37 * np.arange(n)) + 0.2, np.cumsum(rng.standard_normal(n)), rng.standard_normal(n)):
+        x = (x - x.mean()) / x.std()
+        fast = zero_one_correlations(x, c, n // 10)
+        slow = zero_one_correlations_reference(x, c, n // 10)
+        assert fast.shape == (32,)
+        np.testing.assert_allclose(fast, slow, rtol=0, atol=1e-12)
