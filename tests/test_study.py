@@ -285,3 +285,22 @@ def test_the_results_directory_keeps_other_configs_apart(tmp_path):
     assert results_directory({}, [paper, tmp_path / "changes.yaml"], ROOT) == "results/changes"
     assert results_directory({}, [tmp_path / "my_study.yaml"], ROOT) == "results/my_study"
     assert results_directory({"results": "out/a"}, [paper, tmp_path / "b.yaml"], ROOT) == "out/a"
+
+
+def test_the_dominant_class_of_a_paper_interval_does_not_depend_on_the_hash_seed():
+    """Fig 16a's first interval once held as many periodic as quasi-periodic speeds: the
+    dominant class then came from a set's order of strings, which changes with the
+    interpreter's hash seed. Both are reported, the same in every interpreter."""
+    import subprocess
+    import sys
+
+    code = ("from rotorstudy.comparison import compare_with_paper\n"
+            "labels = ['chaotic', 'period-1', 'quasi-periodic', 'period-2', 'quasi-periodic', 'chaotic']\n"
+            "r = compare_with_paper('f', [1, 2, 3, 4, 5, 6], labels, {'intervals': [[1, 6, 'periodic']]})\n"
+            "print(r['intervals'][0]['ours_dominant'], r['intervals'][0]['agreement'])\n")
+    seen = set()
+    for seed in range(8):
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                             env={**__import__("os").environ, "PYTHONHASHSEED": str(seed)})
+        seen.add(out.stdout.strip())
+    assert seen == {"chaotic / periodic / quasi-periodic 0.3333333333333333"}

@@ -50,7 +50,10 @@ def compare_with_paper(fig: str, speeds, labels, paper: dict) -> dict:
             continue
         share = {c: float(np.mean([k == c for k, m in zip(classes, inside) if m])) for c in set(classes)}
         agree = share.get(cls, 0.0) if cls != "mixed" else float("nan")
-        ours = max(share, key=share.get)
+        # every class with the largest share, in a fixed order: a tie is reported as one (a
+        # set's order of strings changes with the interpreter's hash seed from run to run)
+        top = max(share.values())
+        ours = " / ".join(sorted(c for c, v in share.items() if v == top))
         rows.append(dict(interval=f"{lo:.0f}-{hi:.0f}", paper=cls, ours_dominant=ours, agreement=agree))
     ours_b = _boundaries(speeds, classes)
     bounds = []
