@@ -145,16 +145,23 @@ def test_on_a_linear_engine_the_monodromy_is_the_discrete_map_and_tends_to_exp_l
 def test_the_lyapunov_exponent_of_a_linear_engine_is_its_slowest_decay_rate():
     """On a linear engine (linear supports, no rub) every tangent vector decays as the least
     damped mode does: the largest Lyapunov exponent by the exact tangent is that mode's
-    ``Re(lambda)`` (negative), window after window once the faster modes have died out."""
+    ``Re(lambda)`` (negative), window after window once the faster modes have died out.
+
+    The next mode decays at -12.5 1/s against the slowest's -11.4, so its share of the tangent
+    falls by only e^-1 a second: after 400 revolutions (2 s) the 50-revolution windows were still
+    3 % off (-11.77 against -11.42 on an Intel Xeon, which failed a 3 % bound the AMD EPYC passed);
+    after 800 the last three are within 0.2 % (the bound is 1.5 %)."""
     from rotorstudy.solver.linearised import linearised_links, state_matrix
     from rotorstudy.solver.lyapunov import largest_lyapunov_exponent
 
     system = _system("linear", False, 12000.0, reduced=True)
     lam = np.linalg.eigvals(state_matrix(system, linearised_links(system)))
     slowest = float(np.max(lam.real))
-    est = largest_lyapunov_exponent(system, start_state(system), revolutions=400, windows=8)
+    est = largest_lyapunov_exponent(system, start_state(system), revolutions=800, windows=16)
     assert slowest < 0
-    np.testing.assert_allclose(est.window_exponents[-3:], slowest, rtol=0.03)
+    np.testing.assert_allclose(est.window_exponents[-3:], slowest, rtol=0.015)
+    # converging on it: the early windows, where the faster modes are still there, decay faster
+    assert est.window_exponents[0] < slowest * 1.2
     assert not est.positive()
 
 
