@@ -7,7 +7,10 @@ operating point (nonlinear supports, no rub, the paper's Group 1), in a compiled
 ``--calls`` calls, for the full and the reduced model; the per-step count of each phase
 (force evaluations, Newton updates, factorizations) comes from a run of 5000 steps there, so
 that the table's last column adds up to an estimate of the step, printed beside the measured
-step. Medians of 5 repeats, in microseconds.
+step: every phase a function of its own (the linear response, the link predictors, the Newton
+predictor, the forces and each evaluation's residual, the Newton updates and matrices, the
+update with ``P g``); what is left is the predictor loop inline in the step, the Newton loop's
+own bookkeeping, the guard and the record. Medians of 5 repeats, in microseconds.
 """
 from __future__ import annotations
 
@@ -36,9 +39,11 @@ def _timed(fn, *args, repeat=5):
 def phases(reduced: bool, rpm: float, calls: int) -> dict:
     from rotorstudy.forces.links import link_forces, link_phases
     from rotorstudy.solver import build_system, case_from_dict
-    from rotorstudy.solver.linear_step import (_add_columns, _block_solve, _fused_history, _history_product)
-    from rotorstudy.solver.link_solve import _lu_solve, _newton_matrix
-    from rotorstudy.solver.simulate import advance, start_state
+    from rotorstudy.solver.generalized_alpha import scheme
+    from rotorstudy.solver.linear_step import (_add_harmonic_response, _add_harmonic_loads, _block_solve,
+                                               _fused_history, _history_product, link_predictors, update_state)
+    from rotorstudy.solver.link_solve import _affine_product, _lu_solve, _newton_matrix, _residual_sum
+    from rotorstudy.solver.simulate import _run_inputs, advance, start_state
 
     sys.path.insert(0, str(ROOT / "benchmarks"))
     from run import BASE  # the benchmark's case (nonlinear supports, Group 1)
@@ -77,9 +82,36 @@ def phases(reduced: bool, rpm: float, calls: int) -> dict:
             _fused_history(starts, blocks, uw_rows, q, 0.5, qf, out)
 
     @njit
-    def loop_columns(k, PT, ranges, g, out):
+    def loop_harmonic_fused(k, q_lin, exc_dofs, exc_cols, exc_amp, exc_omega, exc_phase, starts):
+        for i in range(k):
+            _add_harmonic_response(q_lin, 0.5, 1e-7 * i, 1.0, 1e-7 * i + 1e-5, exc_dofs, exc_cols, exc_amp, exc_omega,
+                                   exc_phase, starts)
+
+    @njit
+    def loop_harmonic_sparse(k, rhs, exc_dofs, exc_amp, exc_omega, exc_phase):
+        for i in range(k):
+            _add_harmonic_loads(rhs, 0.5, 1e-7 * i, 1.0, 1e-7 * i + 1e-5, exc_dofs, exc_amp, exc_omega, exc_phase)
+
+    @njit
+    def loop_link_predictors(k, links, fused, q_lin, q_hat, v_hat, g_scaled, r_lin, r_hat, rd_hat):
         for _ in range(k):
-            _add_columns(PT, ranges, g, out)
+            link_predictors(links, fused, q_lin, q_hat, v_hat, g_scaled, r_lin, r_hat, rd_hat)
+
+    @njit
+    def loop_affine(k, b, S, x, out):
+        for _ in range(k):
+            _affine_product(b, S, x, out)
+
+    @njit
+    def loop_residual(k, r, r_lin, S, g, res):
+        for _ in range(k):
+            _residual_sum(r, r_lin, S, g, res)
+
+    @njit
+    def loop_update(k, q, v, a, sc, fused, links, g, g_scaled, q_lin, q_hat, v_hat, aq, rhs):
+        for _ in range(k):
+            update_state(q, v, a, sc, fused, links, g, g_scaled, q_lin, q_hat, v_hat, aq, rhs)
+            g_scaled[0] = 0.0  # the fused form accumulates g into it: keep it bounded
 
     @njit
     def loop_forces(k, r, rd, t, kinds, params, omegas, angle0, dirs, phase, g, km, dm):
@@ -115,13 +147,31 @@ def phases(reduced: bool, rpm: float, calls: int) -> dict:
         rows["history product (sparse, two columns)"] = (_timed(loop_history, calls, sa["h_ptr"], sa["h_idx"], sa["h_val"], uw,
                                                                 out.copy(), sa["f_const"], out), 1.0)
         rows["A^-1 rhs by blocks"] = (_timed(loop_block, calls, sa["blk_start"], sa["blk_inv"], out.copy() + 1e-6, out), 1.0)
-    rows["P g (link columns)"] = (_timed(loop_columns, calls, sa["PT"], sa["p_ranges"], g, out), 1.0)
+    linear, loads, links = _run_inputs(s, st.angles)
+    if fused:
+        rows["unbalance response (two instants)"] = (
+            _timed(loop_harmonic_fused, calls, out, loads.exc_dofs, loads.exc_cols, loads.exc_amp, loads.exc_omega,
+                   loads.exc_phase, linear.blk_start), 1.0)
+    else:
+        rows["unbalance loads (two instants)"] = (
+            _timed(loop_harmonic_sparse, calls, out, loads.exc_dofs, loads.exc_amp, loads.exc_omega, loads.exc_phase), 1.0)
+    vecs = [np.full(m2, 1e-7) for _ in range(5)]
+    rows["link predictors (gathers, S g0)"] = (_timed(loop_link_predictors, calls, links, fused, out, out, out,
+                                                      *vecs[:4]), 1.0)
+    rows["Newton predictor r_lin + S (2 g1 - g0)"] = (_timed(loop_affine, calls, vecs[0], sa["S"], vecs[1], vecs[2]), 1.0)
     rows["all link forces (with their phases)"] = (_timed(loop_forces, calls, r, rd, 0.0, L.kinds, L.params, s.omegas,
                                                            angle0, L.dirs, phase, g, km, dm), per_step["link_evaluations"])
+    rows["residual r - r_lin - S g (each evaluation)"] = (_timed(loop_residual, calls, r, vecs[0], sa["S"], g, vecs[1]),
+                                                          per_step["link_evaluations"])
     rows[f"Newton update (LU solve, {m2} x {m2})"] = (_timed(loop_lu_solve, calls, jac, piv, np.ones(m2)),
                                                      per_step["newton_updates"])
     rows["Newton matrix and its LU"] = (_timed(loop_newton_matrix, calls, sa["S"], km, dm, 1e3, jac.copy(), piv, work),
                                         per_step["factorizations"])
+    sc = scheme(s.dt, float(sa["rho_inf"]))
+    qq, vv, aa = (np.ascontiguousarray(x[sa["perm"]]) for x in (st.q, st.v, st.a))
+    rows["update: P g and the Newmark relations"] = (_timed(loop_update, calls, qq, vv, aa, sc, fused, links, g,
+                                                            np.zeros(m2), out.copy(), qq.copy(), vv.copy(),
+                                                            np.zeros(n), np.zeros(n)), 1.0)
     table = {k: {"us_per_call": t / calls * 1e6, "per_step": c, "us_per_step": t / calls * 1e6 * c} for k, (t, c) in rows.items()}
     return dict(model="reduced" if reduced else "full", dofs=int(n), link_coordinates=int(m2), rpm=rpm,
                 measured_step_us=step_us, phases=table, per_step=per_step,
@@ -239,7 +289,7 @@ def main(argv=None) -> int:
         print(f"{'phase':<44} {'us per call':>12} {'per step':>9} {'us per step':>12}")
         for k, v in m["phases"].items():
             print(f"{k:<44} {v['us_per_call']:>12.3f} {v['per_step']:>9.2f} {v['us_per_step']:>12.3f}")
-        print(f"{'sum (predictor, update: not timed)':<44} {'':>12} {'':>9} {m['sum_of_phases_us']:>12.3f}")
+        print(f"{'sum (the inline predictor loop not timed)':<44} {'':>12} {'':>9} {m['sum_of_phases_us']:>12.3f}")
         print(f"{'measured step':<44} {'':>12} {'':>9} {m['measured_step_us']:>12.3f}")
         fl = m["floor"]
         print(f"\nthe step's floor ({fl['rates']['l1_dot_gflops']:.1f} GFLOP/s multiply-adds in L1, "
