@@ -159,7 +159,8 @@ def test_paper_routes_beside_the_located_bifurcations():
 def test_the_compiled_zero_one_correlations_are_their_numpy_twin(n):
     """The 0-1 test's K per frequency from the kernel equals the readable NumPy twin to rounding,
     for a regular, a random-walk and a noise signal (K near 0, between, near 1)."""
-    from rotorstudy.analysis.regimes import zero_one_correlations, zero_one_correlations_reference
+    from rotorstudy.analysis.regimes import zero_one_correlations_reference
+    from rotorstudy.analysis.zero_one import zero_one_correlations
 
     rng = np.random.default_rng(3)
     c = np.random.default_rng(0).uniform(np.pi / 5, 4 * np.pi / 5, 32)

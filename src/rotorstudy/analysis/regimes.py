@@ -23,10 +23,7 @@ The label rule of :func:`classify` is:
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
-from numba import njit
 
 REGIMES = ("period-1", "period-2", "period-3", "period-4", "period-5", "period-6", "period-7", "period-8",
            "quasi-periodic", "chaotic", "diverged")
@@ -124,9 +121,12 @@ def zero_one_test(phi: np.ndarray, n_c: int = 32, seed: int = 0) -> float:
     ``phi`` is a scalar observable sampled at a coarse, non-resonant rate
     (e.g. a few samples per forcing period). K near 0: regular; near 1: chaotic.
     ``n_c`` frequencies ``c`` are drawn in (pi/5, 4 pi/5); the lags run to N/10.
-    The correlations are those of :func:`zero_one_correlations` (compiled), whose readable
-    twin is :func:`zero_one_correlations_reference`.
+    The correlations are those of :func:`rotorstudy.analysis.zero_one.zero_one_correlations`
+    (compiled; imported here, so that this module stays free of Numba for the light jobs that
+    read its names), whose readable twin is :func:`zero_one_correlations_reference`.
     """
+    from .zero_one import zero_one_correlations
+
     phi = np.asarray(phi, float)
     phi = phi[np.isfinite(phi)]
     n = len(phi)
@@ -139,7 +139,7 @@ def zero_one_test(phi: np.ndarray, n_c: int = 32, seed: int = 0) -> float:
 
 def zero_one_correlations_reference(phi: np.ndarray, c: np.ndarray, n_lags: int) -> np.ndarray:
     """The 0-1 test's K for each frequency ``c`` (readable NumPy twin of
-    :func:`zero_one_correlations`): the translation variables ``p + i q = cumsum(phi e^(i c j))``,
+    :func:`rotorstudy.analysis.zero_one.zero_one_correlations`): the translation variables ``p + i q = cumsum(phi e^(i c j))``,
     their mean square displacement ``M(k)`` over lags ``k = 1..n_lags`` less its oscillating part,
     and the correlation of that with ``k``."""
     n = len(phi)
@@ -152,56 +152,6 @@ def zero_one_correlations_reference(phi: np.ndarray, c: np.ndarray, n_lags: int)
     lc = lags - lags.mean()
     denom = np.sqrt(np.sum(dc**2, axis=1) * np.sum(lc**2))
     return np.where(denom > 0, dc @ lc / np.where(denom > 0, denom, 1.0), 0.0)
-
-
-@njit(cache=True)
-def zero_one_correlations(phi, c, n_lags):
-    """The 0-1 test's K for each frequency ``c`` (see :func:`zero_one_correlations_reference`,
-    the same numbers to rounding): one pass over the samples a frequency for ``p`` and ``q``,
-    then the displacements lag by lag without the complex arrays (0.55 against 2.8 ms for 360
-    samples and 32 frequencies, Intel Xeon model 167)."""
-    n = phi.shape[0]
-    mean = 0.0
-    for i in range(n):
-        mean += phi[i]
-    mean /= n
-    p = np.empty(n)
-    q = np.empty(n)
-    d = np.empty(n_lags)
-    out = np.empty(c.shape[0])
-    lag_mean = 0.5 * (n_lags + 1)
-    lag_sq = 0.0
-    for k in range(1, n_lags + 1):
-        lag_sq += (k - lag_mean) ** 2
-    for ic in range(c.shape[0]):
-        ci = c[ic]
-        sp = 0.0
-        sq = 0.0
-        for i in range(n):
-            sp += phi[i] * math.cos(ci * (i + 1))
-            sq += phi[i] * math.sin(ci * (i + 1))
-            p[i] = sp
-            q[i] = sq
-        d_mean = 0.0
-        for k in range(1, n_lags + 1):
-            acc = 0.0
-            for i in range(n - k):
-                dp = p[i + k] - p[i]
-                dq = q[i + k] - q[i]
-                acc += dp * dp + dq * dq
-            v = acc / (n - k) - mean * mean * (1.0 - math.cos(k * ci)) / (1.0 - math.cos(ci))
-            d[k - 1] = v
-            d_mean += v
-        d_mean /= n_lags
-        num = 0.0
-        dsq = 0.0
-        for k in range(1, n_lags + 1):
-            dc = d[k - 1] - d_mean
-            num += dc * (k - lag_mean)
-            dsq += dc * dc
-        denom = math.sqrt(dsq * lag_sq)
-        out[ic] = num / denom if denom > 0 else 0.0
-    return out
 
 
 def lyapunov_map(step, x0, n: int = 2000, d0: float = 1e-9, discard: int = 200) -> float:
