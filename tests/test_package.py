@@ -147,3 +147,16 @@ def test_the_compile_notice_is_keyed_to_this_checkout(tmp_path):
     assert out.returncode == 0, out.stderr
     path, compiled = out.stdout.split()
     assert path.startswith(str(copy)) and compiled == "False"
+
+
+def test_the_light_jobs_modules_import_no_numba():
+    """The gathers, overviews, figures and tables read results through io, comparison and plots:
+    importing Numba there costs each such job about 0.12 s for nothing (the 0-1 kernel lives in
+    analysis.zero_one, imported only when the test runs, for that reason)."""
+    import subprocess
+    import sys
+
+    code = ("import sys, rotorstudy.io, rotorstudy.comparison, rotorstudy.plots, rotorstudy.analysis.regimes\n"
+            "print(sorted(m for m in sys.modules if m == 'numba' or m.startswith('numba.')))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]", out.stdout
