@@ -292,14 +292,24 @@ def solve_ivp_baseline(rpm=10800.0, revolutions=2.0, settle_revolutions=40, samp
 
 
 def peak_memory_of_chunk():
+    """Peak resident memory of a fresh process that runs one sweep chunk, MiB.
+
+    Linux's ``VmHWM`` of the child (its own address space's high-water mark): its ``ru_maxrss``
+    keeps the resident size the parent had when it forked, so after the solve_ivp baseline (about
+    900 MiB here) it reported that instead of the chunk's 240 MiB. ``ru_maxrss`` where there is no
+    ``/proc``."""
     code = (
         "import resource, sys; sys.path.insert(0, %r)\n"
         "from benchmarks.run import chunk_cost\n"
         "chunk_cost(repeat=1)\n"
-        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n" % str(ROOT)
+        "try:\n"
+        "    hwm = [l for l in open('/proc/self/status') if l.startswith('VmHWM:')][0].split()[1]\n"
+        "except OSError:\n"
+        "    hwm = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
+        "print(hwm)\n" % str(ROOT)
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
-    return int(out.stdout.strip().splitlines()[-1]) / 1024.0  # MiB (ru_maxrss is in KiB on Linux)
+    return int(out.stdout.strip().splitlines()[-1]) / 1024.0  # MiB (both are in KiB on Linux)
 
 
 def scaling():
