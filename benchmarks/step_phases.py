@@ -155,9 +155,9 @@ def phases(reduced: bool, rpm: float, calls: int) -> dict:
     else:
         rows["unbalance loads (two instants)"] = (
             _timed(loop_harmonic_sparse, calls, out, loads.exc_dofs, loads.exc_amp, loads.exc_omega, loads.exc_phase), 1.0)
-    vecs = [np.full(m2, 1e-7) for _ in range(5)]
+    vecs = [np.full(m2, 1e-7) for _ in range(4)]  # link-coordinate work vectors
     rows["link predictors (gathers, S g0)"] = (_timed(loop_link_predictors, calls, links, fused, out, out, out,
-                                                      *vecs[:4]), 1.0)
+                                                      *vecs), 1.0)
     rows["Newton predictor r_lin + S (2 g1 - g0)"] = (_timed(loop_affine, calls, vecs[0], sa["S"], vecs[1], vecs[2]), 1.0)
     rows["all link forces (with their phases)"] = (_timed(loop_forces, calls, r, rd, 0.0, L.kinds, L.params, s.omegas,
                                                            angle0, L.dirs, phase, g, km, dm), per_step["link_evaluations"])

@@ -291,6 +291,7 @@ def test_the_dominant_class_of_a_paper_interval_does_not_depend_on_the_hash_seed
     """Fig 16a's first interval once held as many periodic as quasi-periodic speeds: the
     dominant class then came from a set's order of strings, which changes with the
     interpreter's hash seed. Both are reported, the same in every interpreter."""
+    import os
     import subprocess
     import sys
 
@@ -301,6 +302,6 @@ def test_the_dominant_class_of_a_paper_interval_does_not_depend_on_the_hash_seed
     seen = set()
     for seed in range(8):
         out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
-                             env={**__import__("os").environ, "PYTHONHASHSEED": str(seed)})
+                             env={**os.environ, "PYTHONHASHSEED": str(seed)})
         seen.add(out.stdout.strip())
     assert seen == {"chaotic / periodic / quasi-periodic 0.3333333333333333"}

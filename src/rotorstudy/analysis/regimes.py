@@ -139,9 +139,9 @@ def zero_one_test(phi: np.ndarray, n_c: int = 32, seed: int = 0) -> float:
 
 def zero_one_correlations_reference(phi: np.ndarray, c: np.ndarray, n_lags: int) -> np.ndarray:
     """The 0-1 test's K for each frequency ``c`` (readable NumPy twin of
-    :func:`rotorstudy.analysis.zero_one.zero_one_correlations`): the translation variables ``p + i q = cumsum(phi e^(i c j))``,
-    their mean square displacement ``M(k)`` over lags ``k = 1..n_lags`` less its oscillating part,
-    and the correlation of that with ``k``."""
+    :func:`rotorstudy.analysis.zero_one.zero_one_correlations`): the translation variables
+    ``p + i q = cumsum(phi e^(i c j))``, their mean square displacement ``M(k)`` over lags
+    ``k = 1..n_lags`` less its oscillating part, and the correlation of that with ``k``."""
     n = len(phi)
     j = np.arange(1, n + 1)
     z = np.cumsum(phi[None, :] * np.exp(1j * c[:, None] * j[None, :]), axis=1)  # p + i q, (n_c, n)
