@@ -253,6 +253,7 @@ def test_a_speed_ended_early_as_irregular_is_irregular_at_the_cap(rpm):
     st = rec.settling
     # here (AMD EPYC) they end after 100, 110 and 130 revolutions; another CPU's rounding may move that
     assert st.verdict == "steady_irregular" and st.transient_revolutions < cap, (st.verdict, st.transient_revolutions)
+    assert 0 < st.least_steps <= rec.work["steps"]
     rest = cap - st.transient_revolutions
     on = build_system(_study_case("norub_g1_c10um", min_transient_revolutions=rest, max_transient_revolutions=rest + 1),
                       rpm, like=system)
@@ -291,6 +292,7 @@ def test_a_speed_ended_early_as_chaotic_is_irregular_at_the_cap(study, rpm):
     assert st.verdict == "chaotic_state", st.describe()
     assert st.transient_revolutions < cap / 2 and st.lyapunov_exponent > 3 * st.lyapunov_standard_error
     assert rec.work["steps"] == len(rec.t) + round(st.transient_revolutions * system.steps_per_revolution)
+    assert rec.work["steps"] == st.least_steps  # the chaos test's verdict comes at its planned end
     rest = cap - st.transient_revolutions
     on = build_system(_study_case(study, min_transient_revolutions=rest, max_transient_revolutions=rest + 1,
                                   chaos_test_revolutions=0), rpm, like=system)
@@ -322,3 +324,31 @@ def test_the_chaos_test_runs_only_where_the_stationarity_test_has_no_time_and_a_
     assert slow.settling.verdict != "chaotic_state"
     # about -22 +- 9 1/s here; the least-damped linearised mode decays at -1/(29 revolutions) = -11.5 1/s
     assert slow.settling.lyapunov_exponent < 0.0
+
+
+def test_a_motion_steady_from_its_first_step_ends_at_the_tests_least_steps():
+    """The fewest steps the steady-state test's rules allow for a verdict
+    (``_Plan.least_steps``, recorded per speed as ``least_steps``) are what a run takes when its
+    motion is steady from the first step: linear supports with rub (linrub_kc_low, 20100 rpm,
+    a stable periodic orbit) run on from their settled state settle at exactly that many steps
+    (the record and the lag filled, two tests passed), while the run that reached that state
+    from the static equilibrium took more (its transient); with a cap of one revolution the run
+    from the static equilibrium ends unsettled at the cap's least steps."""
+    from rotorstudy.solver.simulate import settling_plan
+
+    system = build_system(_study_case("linrub_kc_low"), 20100.0)
+    plan = settling_plan(system)
+    first, state = run_operating_point(system)
+    assert first.settling.verdict == "settled"
+    assert first.work["steps"] > first.settling.least_steps == plan.least_steps("settled") > plan.record
+    on, _ = run_operating_point(system, state)
+    assert on.settling.verdict == "settled"
+    assert on.work["steps"] == on.settling.least_steps == plan.least_steps("settled")
+    capped, _ = run_operating_point(system, max_transient_revolutions=1.0)
+    assert capped.settling.verdict == "unsettled"
+    assert capped.work["steps"] == capped.settling.least_steps
+    # the rules order the verdicts: an irregular motion needs more than a settled one, the cap most
+    assert plan.least_steps("settled") < plan.least_steps("steady_irregular") < plan.least_steps("unsettled")
+    assert plan.least_steps("chaotic_state") == -1  # no chaos test at this speed
+    with pytest.raises(ValueError, match="diverged"):
+        plan.least_steps("diverged")

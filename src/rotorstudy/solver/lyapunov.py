@@ -37,6 +37,14 @@ class LyapunovEstimate:
         return self.exponent > sigmas * self.standard_error
 
 
+def window_steps(revolutions: float, steps_per_revolution: int, windows: int, renormalise_steps: int) -> int:
+    """Steps in each of the ``windows`` windows of :func:`largest_lyapunov_exponent` over
+    ``revolutions`` revolutions: whole renormalisation intervals, at least one (the estimate takes
+    ``windows`` times this)."""
+    total = int(round(revolutions * steps_per_revolution))
+    return max(renormalise_steps, total // windows // renormalise_steps * renormalise_steps)
+
+
 def largest_lyapunov_exponent(system, state: State, revolutions: float, windows: int = 8,
                               renormalise_steps: int = 16, newton_tol: float = 1e-13, seed: int = 0,
                               rec_dofs=None, on_run=None) -> LyapunovEstimate:
@@ -62,8 +70,7 @@ def largest_lyapunov_exponent(system, state: State, revolutions: float, windows:
 
     size = norm()
     dq, dv, da = dq / size, dv / size, da / size
-    total = int(round(revolutions * system.steps_per_revolution))
-    per_window = max(renormalise_steps, total // windows // renormalise_steps * renormalise_steps)
+    per_window = window_steps(revolutions, system.steps_per_revolution, windows, renormalise_steps)
     means = []
     for _ in range(windows):
         logs = 0.0

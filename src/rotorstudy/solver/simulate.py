@@ -102,6 +102,7 @@ class Settling:
     steps_per_revolution: int = 0  # of the reference spool, the step actually used (after max_time_step)
     lyapunov_exponent: float = float("nan")  # 1/s, of the chaos test (NaN: not tested at this speed)
     lyapunov_standard_error: float = float("nan")  # 1/s, its windows' standard error
+    least_steps: int = -1  # the fewest steps at the speed after which the test can give this verdict (_Plan.least_steps)
 
     def describe(self) -> str:
         """The verdict in words, for messages."""
@@ -330,6 +331,7 @@ class _Plan:
     lag_unit: int  # the lag is a whole number of these (steps)
     settling: Settling
     chaos_start: int = -1  # steps at the speed when the chaos test starts (-1: no test at this speed)
+    chaos_steps: int = 0  # steps of the chaos test's exponent (its tangent carried along)
 
     @property
     def first(self) -> int:
@@ -344,6 +346,42 @@ class _Plan:
         (a slow passage near a fold shows as a change over it)."""
         grown = self.lag_unit * math.ceil(done / LAG_GROWTH / self.lag_unit - 1e-9)
         return max(self.lag, min(grown, self.max_lag))
+
+    def test_steps(self):
+        """The steps done at the speed at each steady-state test of :func:`run_operating_point`,
+        in order, up to the cap, when the chaos test (if planned) does not end the run: the
+        first after ``min_transient`` (and the chaos test) when the record and the lag are
+        filled, then one every ``check`` steps."""
+        recorded = self.chaos_start - self.min_transient + self.chaos_steps if self.chaos_start >= 0 else 0
+        done = self.min_transient + (self.first if recorded < self.first else recorded + self.check)
+        while True:
+            yield done
+            if done - self.record >= self.max_transient:
+                return
+            done += self.check
+
+    def least_steps(self, verdict: str) -> int:
+        """The fewest steps at the speed after which :func:`run_operating_point` can end with
+        ``verdict``: the test's own minimum, which a motion at its steady state from the speed's
+        first step reaches (a transient adds to it). Settled: its residuals pass at the first
+        two tests; steady_irregular: residuals above the tolerance that never change and window
+        levels that never move, given to :func:`_verdict` at every test; chaotic_state: the chaos
+        test and the record after its start; unsettled: the cap. -1 where the plan cannot give
+        the verdict (chaotic_state without a chaos test, steady_irregular before the cap)."""
+        if verdict == "chaotic_state":
+            return max(self.chaos_start + self.record, self.chaos_start + self.chaos_steps) if self.chaos_start >= 0 else -1
+        if verdict not in ("settled", "steady_irregular", "unsettled"):
+            raise ValueError(f"verdict {verdict!r}: allowed: one of {', '.join(VERDICTS)}")
+        residual = 0.0 if verdict == "settled" else 1.0
+        level = np.zeros(1)
+        tests = []
+        done = -1
+        for done in self.test_steps():
+            if verdict != "unsettled" and done - self.record >= self.min_transient:
+                if _verdict(tests, done, residual, residual, level, self, 0.5) == verdict:
+                    return done
+            tests.append((done, residual, residual, level))
+        return done if verdict == "unsettled" else -1
 
     @property
     def max_lag(self) -> int:
@@ -381,6 +419,7 @@ def settling_plan(system: System, max_transient_revolutions=None, decay_time=Non
     and the record less one window.
     """
     from .linearised import decay_time as linearised_decay_time
+    from .lyapunov import window_steps
 
     integ = system.case.integration
     n_rev = system.steps_per_revolution
@@ -424,6 +463,8 @@ def settling_plan(system: System, max_transient_revolutions=None, decay_time=Non
     if (float(integ.chaos_test_revolutions) > 0 and plan.min_transient + plan.first + 2 * plan.decay > cap
             and start + steps(float(integ.chaos_test_revolutions)) + plan.record <= cap):
         plan.chaos_start = start
+        plan.chaos_steps = int(integ.chaos_test_windows) * window_steps(
+            float(integ.chaos_test_revolutions), n_rev, int(integ.chaos_test_windows), n_rev)
     return plan
 
 
@@ -731,6 +772,7 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
         if transient >= plan.max_transient:
             break
     s.verdict = verdict
+    s.least_steps = plan.least_steps(verdict)
     s.transient_revolutions = (done - plan.record) / system.steps_per_revolution
     s.residual = residual
     s.statistics_residual = stat_residual
