@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 
 from .analysis.regimes import REGIMES, VERDICTS, regime_intervals
-from .io import WORK_COUNTS, unsettled, write_csv
+from .io import LEAST_STEPS, WORK_COUNTS, unsettled, write_csv
 
 
 def regime_class(label: str) -> str:
@@ -133,6 +133,9 @@ def steady_state_rows(datasets: dict) -> list:
             tr = sel["transient_revolutions"].values[ok] if "transient_revolutions" in sel else np.full(ok.sum(), np.nan)
             q = np.nanpercentile(tr, [0, 25, 50, 75, 100]) if np.isfinite(tr).any() else [np.nan] * 5
             work = {k: int(sel[k].values.sum()) for k in WORK_COUNTS if k in sel}  # machine-independent work
+            if LEAST_STEPS in sel and "steps" in work:  # what the test's rules require of those verdicts
+                least = sel[LEAST_STEPS].values[ok]
+                work[LEAST_STEPS] = int(least.sum()) if (least >= 0).all() else -1
             rows.append(dict(study=study, branch=str(b), speeds=int(len(ok)), diverged=int((~ok).sum()),
                              settled=int(settled.sum()), settled_percent=round(100.0 * settled.mean(), 1) if len(settled) else 0.0,
                              steady_irregular=int(steady.sum()), chaotic_state=int(chaotic.sum()),
@@ -150,7 +153,9 @@ def write_steady_states(datasets: dict, path) -> list:
         "steady states of every sweep (rotorstudy.solver.simulate): speeds that settled (repeat to the tolerance),",
         "that are steady but irregular (stationary statistics above it), and unsettled at the transient's cap;",
         "and the transient integrated before the record (revolutions of the reference spool: min, quartiles, max);",
-        "the work: time steps, Newton updates, link-force evaluations and LU factorizations (the same on any machine)"])
+        "the work: time steps, Newton updates, link-force evaluations and LU factorizations (the same on any machine),",
+        "and least_steps, the steps the steady-state test's rules require for the same verdicts (a motion steady from",
+        "each speed's first step; -1: not recorded)"])
     return rows
 
 

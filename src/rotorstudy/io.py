@@ -238,10 +238,17 @@ SWEEP_VARIABLES = {
     "link_evaluations": Variable(("rpm",), "1", "evaluations of all link forces at this speed"),
     "factorizations": Variable(("rpm",), "1", "LU factorizations of the Newton matrix at this speed"),
     "sfd_eps_peak": Variable(("rpm",), "1", "largest SFD eccentricity ratio"),
+    "least_steps": Variable(("rpm",), "1", "the fewest steps at this speed after which the steady-state test can give "
+                                           "its verdict (its rules' minimum, for a motion steady from the first step; "
+                                           "-1: none)"),
 }
 
 #: the work counters of a run (:attr:`rotorstudy.solver.simulate.Record.work`), one variable each
 WORK_COUNTS = ("steps", "newton_updates", "link_evaluations", "factorizations")
+
+#: the steps the steady-state test's rules require at a speed for its verdict, against which
+#: ``steps`` is measured (:meth:`rotorstudy.solver.simulate._Plan.least_steps`)
+LEAST_STEPS = "least_steps"
 
 #: the steady-state test's values per speed (:class:`rotorstudy.solver.simulate.Settling`)
 SETTLING_VARIABLES = ("settled", "verdict", "transient_revolutions", "settle_residual", "settle_statistics_residual",

@@ -15,7 +15,7 @@ from ..analysis.regimes import REGIMES, classify, incommensurate_peaks, lyapunov
 from ..analysis.signals import amplitude_spectrum, peak_to_peak, poincare_section
 from ..engine.kinematics import RPM, reference_spool, spool_speeds
 from ..engine.model import load_engine
-from ..io import (SETTLING_VARIABLES, SWEEP_VARIABLES, WORK_COUNTS, case_provenance, operating_point_dataset,
+from ..io import (LEAST_STEPS, SETTLING_VARIABLES, SWEEP_VARIABLES, WORK_COUNTS, case_provenance, operating_point_dataset,
                   sweep_variable)
 from ..solver import (SimulationError, build_system, case_from_dict, restart_state, run_operating_point,
                       section_clocks, start_state)
@@ -287,6 +287,7 @@ class _ChunkResults:
             "diverged": np.zeros(n, dtype=bool),
             **{k: np.full(n, np.nan) for k in SETTLING_VARIABLES},
             **{k: np.zeros(n, dtype=np.int64) for k in WORK_COUNTS},
+            LEAST_STEPS: np.full(n, -1, dtype=np.int64),
         }
         self.sections = None  # label -> (speed, sample, node, direction)
         self.spectrum_orders = None
@@ -318,6 +319,7 @@ class _ChunkResults:
             v[k][i] = rec.work.get(k, 0)
         st = rec.settling
         v["verdict"][i] = VERDICTS.index(st.verdict)
+        v[LEAST_STEPS][i] = st.least_steps
         v["time_step"][i] = st.time_step
         for key, attr in (("settled", "settled"), ("transient_revolutions", "transient_revolutions"),
                           ("settle_residual", "residual"), ("settle_statistics_residual", "statistics_residual"),
