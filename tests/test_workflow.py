@@ -333,7 +333,12 @@ def test_example_engine_and_study(tmp_path):
     rows = {r["study"]: r for r in csv.DictReader(l for l in open(res / "tables" / "steady_states.csv")
                                                   if not l.startswith("#"))}
     assert float(rows["no_rub"]["settled_percent"]) >= 90.0
+    # the work against the least its steady-state test allows, per speed and summed per study
+    for r in rows.values():
+        assert 0 < int(r["least_steps"]) <= int(r["steps"]), r
     ds = xr.load_dataset(res / "sweeps" / "rub.nc")
+    assert ((0 < ds["least_steps"]) & (ds["least_steps"] <= ds["steps"])).all()
+    assert int(ds["least_steps"].sum()) == int(rows["rub"]["least_steps"])
     assert list(ds["node"].values) == [4, 1]
     assert float(ds["rpm"].values[-1]) == 12000.0
 
