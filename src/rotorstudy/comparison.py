@@ -133,7 +133,7 @@ def steady_state_rows(datasets: dict) -> list:
             tr = sel["transient_revolutions"].values[ok] if "transient_revolutions" in sel else np.full(ok.sum(), np.nan)
             q = np.nanpercentile(tr, [0, 25, 50, 75, 100]) if np.isfinite(tr).any() else [np.nan] * 5
             work = {k: int(sel[k].values.sum()) for k in WORK_COUNTS if k in sel}  # machine-independent work
-            if LEAST_STEPS in sel and "steps" in work:  # what the test's rules require of those verdicts
+            if LEAST_STEPS in sel:  # what the test's rules require of those verdicts
                 least = sel[LEAST_STEPS].values[ok]
                 work[LEAST_STEPS] = int(least.sum()) if (least >= 0).all() else -1
             rows.append(dict(study=study, branch=str(b), speeds=int(len(ok)), diverged=int((~ok).sum()),

@@ -369,9 +369,10 @@ class _Plan:
         test and the record after its start; unsettled: the cap. -1 where the plan cannot give
         the verdict (chaotic_state without a chaos test, steady_irregular before the cap)."""
         if verdict == "chaotic_state":
-            return max(self.chaos_start + self.record, self.chaos_start + self.chaos_steps) if self.chaos_start >= 0 else -1
+            return self.chaos_start + max(self.record, self.chaos_steps) if self.chaos_start >= 0 else -1
         if verdict not in ("settled", "steady_irregular", "unsettled"):
             raise ValueError(f"verdict {verdict!r}: allowed: one of {', '.join(VERDICTS)}")
+        # residuals of 0 (pass) or 1 (fail) against a tolerance between them; levels that never move
         residual = 0.0 if verdict == "settled" else 1.0
         level = np.zeros(1)
         tests = []
