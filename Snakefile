@@ -34,6 +34,17 @@ if "sfd" in config:
     include: "workflow/rules/sfd.smk"
 
 
+# the paper's conclusions as criteria on the study's results (needs the paper's outputs)
+if "conclusions" in config and config.get("paper", True):
+
+    include: "workflow/rules/conclusions.smk"
+
+    # the ensemble of plausible engines: `snakemake -j2 ensemble` (needs the conclusions and the SFD study)
+    if "ensemble" in config and "sfd" in config:
+
+        include: "workflow/rules/ensemble.smk"
+
+
 rule all:
     input:
         all_outputs(),

@@ -119,6 +119,32 @@ studies:
       rub: {enabled: true, k_c: 1.0e9}
     figures: {fig16d: {node: 5, spool: rotor1}, fig17d: {node: 14, spool: rotor2}}
 
+# The paper's conclusions (Sec 5) and Section 4's quantitative claims as criteria on this study's results
+# (rotorstudy.conclusions): results/tables/conclusions.csv and .md. roles: the study of each role the
+# criteria name (config/paper_conclusions.yaml says what each role is)
+conclusions:
+  claims: config/paper_conclusions.yaml
+  roles:
+    norub_stiff_small: norub_g1_c1um
+    norub_stiff_large: norub_g1_c10um
+    norub_soft_small: norub_g2_c1um
+    linrub_high: linrub_kc_high
+    linrub_low: linrub_kc_low
+    nlrub_r15_small: nlrub_r15_c1um
+    nlrub_r10_small: nlrub_r10_c1um
+    nlrub_r15_large: nlrub_r15_c10um
+    nlrub_r10_large: nlrub_r10_c10um
+
+# The ensemble (`snakemake -j2 ensemble`, not in the default target): the members of config/ensemble.yaml
+# (buildable engines within Table 3, chosen for spread; rotorstudy.ensemble) and the engine file itself
+# (member `default`) each run the studies the conclusions name on a coarser grid, and the SFD study;
+# results/ensemble/ has each member's tables and conclusions and the ensemble's own tables and figures.
+# rpm_step: the coarse grid (21 speeds a study; the studies' own grid is 150 rpm), assumed: the regime
+# intervals the paper names are 900 rpm or wider apart
+ensemble:
+  members: config/ensemble.yaml
+  sweep: {rpm_step: 1800.0}
+
 # Parameter maps: one sweep per value and support variant on a coarser grid, drawn as a regime map
 maps:
   rub_stiffness_map:

@@ -280,6 +280,13 @@ def _drop_study_key(study, key):
 
 
 CONFIG_CASES = [
+    (_edit(("conclusions", "roles", "linrub_high"), "linrub_kc_hihg"),
+     r"conclusions\.roles\.linrub_high: 'linrub_kc_hihg' is not a study of this config; allowed: norub_g1_c1um"),
+    (_edit(("conclusions", "roles", "linrub_fast"), "linrub_kc_high"), r"conclusions\.roles: .*linrub_fast"),
+    (_edit(("conclusions", "claims"), "config/no_such_claims.yaml"), r"conclusions\.claims: 'config/no_such_claims\.yaml' is not a file"),
+    (_edit(("ensemble", "sweep", "rpm_step"), 1700.0),
+     r"ensemble\.sweep\.rpm_step: 1700\.0 does not divide study '.*'s speed range \(6300-42300 rpm\); allowed: a divisor of 36000"),
+    (_edit(("ensemble", "members"), "config/no_such_ensemble.yaml"), r"ensemble\.members: 'config/no_such_ensemble\.yaml' is not a file"),
     (_edit(("defaults", "speeed_ratio"), 1.5), r"defaults: .*speeed_ratio"),
     (_edit(("defaults", "integration", "steps_per_revolution"), 0), r"defaults\.integration\.steps_per_revolution"),
     (_edit(("defaults", "integration", "record_revolutions"), 1e12), r"defaults\.integration\.record_revolutions"),

@@ -90,9 +90,16 @@ def test_leaf_modules_list_the_leaves_they_import():
     pkg = Path(rotorstudy.__file__).parent
     leaves = _leaf_modules()
     for leaf, files in leaves.items():
-        path = pkg / (leaf.replace(".", "/") + ".py")
-        for other in _imports_leaf(_rotorstudy_imports(path, pkg)) - {leaf}:
-            assert set(leaves[other]) <= set(files), f"{leaf} imports {other} but does not list its files"
+        # a module leaf is its file; a package leaf (conclusions) every file of its folder
+        own = leaf.replace(".", "/")
+        paths = [pkg / f for f in files if f == own + ".py" or f.startswith(own + "/")]
+        assert paths, f"{leaf}: its own file(s) are not among {files}"
+        if (pkg / own).is_dir():  # every file of a package leaf, or an edit of one would rerun nothing
+            missing = {p.relative_to(pkg).as_posix() for p in (pkg / own).rglob("*.py")} - set(files)
+            assert not missing, f"{leaf}: {sorted(missing)} are not listed in LEAF_MODULES"
+        for path in paths:
+            for other in _imports_leaf(_rotorstudy_imports(path, pkg)) - {leaf}:
+                assert set(leaves[other]) <= set(files), f"{leaf} imports {other} but does not list its files"
 
 
 def test_workflow_scripts_name_their_leaf_modules_as_the_rules_read_them():

@@ -114,6 +114,51 @@ def test_tiny_study_end_to_end(tiny_run):
     assert set(ds["regime_code"].values.ravel()) <= set(range(11))
 
 
+def test_the_tiny_study_measures_the_papers_conclusions(tiny_run):
+    """conclusions.csv and .md of the default target: every claim of the paper's claims file with a
+    verdict; those whose studies the tiny config lacks (no 10 um study, say) undecided and saying so."""
+    from rotorstudy.conclusions import Claims, read_table_rows
+
+    rows = read_table_rows(tiny_run / "results" / "tables" / "conclusions.csv")
+    claims = Claims.from_file(ROOT / "config" / "paper_conclusions.yaml")
+    assert [r["id"] for r in rows] == [c.id for c in claims.claims]
+    assert {r["verdict"] for r in rows} <= {"holds", "fails", "undecided"}
+    by_id = {r["id"]: r for r in rows}
+    assert by_id["5.2"]["verdict"] == "undecided" and "norub_soft_small" in by_id["5.2"]["why"]
+    assert by_id["Fig16a"]["verdict"] in ("holds", "fails")  # drawn by the tiny study: decided
+    assert "| 5.1 |" in (tiny_run / "results" / "tables" / "conclusions.md").read_text()
+
+
+def test_a_tiny_ensemble_end_to_end(tiny_run, tmp_path):
+    """`snakemake ensemble` on the tiny study with a one-member ensemble (tests/data/ensemble_tiny.yaml)
+    on a two-speed grid: the member's engine file, its and the default engine's tables and
+    conclusions, and the ensemble's tables and figures."""
+    from rotorstudy.conclusions import read_table_rows
+
+    extra = tmp_path / "ensemble.yaml"
+    extra.write_text(f"ensemble: {{members: {ROOT / 'tests' / 'data' / 'ensemble_tiny.yaml'}, "
+                     "sweep: {rpm_step: 6000.0}}\n")
+    proc = smk("-j2", "ensemble", "--configfile", str(TINY), str(extra), "--directory", str(tiny_run),
+               snakefile=tiny_run.parent / "Snakefile")
+    assert proc.returncode == 0, proc.stderr[-4000:]
+    ens = tiny_run / "results" / "ensemble"
+    assert (ens / "m1" / "engine.yaml").read_text().startswith("# ensemble member m1")
+    for member in ("default", "m1"):
+        ds = xr.load_dataset(ens / member / "sweeps" / "rub.nc")
+        assert list(ds["rpm"].values) == [20000.0, 26000.0]  # the ensemble's coarse grid
+        assert ds.attrs["engine_file"].endswith("m1/engine.yaml" if member == "m1" else "config/engine.yaml")
+        for table in ("tables/table3.csv", "tables/conclusions.csv", "sfd/rotor1/table.csv"):
+            assert (ens / member / table).stat().st_size > 0, (member, table)
+    rows = read_table_rows(ens / "tables" / "ensemble_conclusions.csv")
+    assert rows and all(r["members"] == "1" and r["default"] in ("holds", "fails", "undecided") for r in rows)
+    quantities = {r["quantity"]: r for r in read_table_rows(ens / "tables" / "ensemble_quantities.csv")}
+    t3 = quantities["table3 mode 1"]
+    assert float(t3["paper"]) == 140.73 and float(t3["min"]) == float(t3["max"]) == float(t3["value_m1"])
+    assert float(t3["value_m1"]) != float(t3["default"])  # another engine
+    for fig in ("ensemble_conclusions.png", "ensemble_quantities.png"):
+        assert (ens / "figures" / fig).stat().st_size > 0
+
+
 def test_the_command_says_what_the_study_reached(tiny_run):
     """The run's own output ends with the steady-state outcome (the tiny study: every sweep's
     speeds, or those without a verdict, named), read from steady_states.csv."""

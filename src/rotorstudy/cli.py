@@ -64,6 +64,37 @@ def _cmd_calibrate(args) -> int:
     return 0 if not short else 1
 
 
+def _cmd_ensemble_member(args) -> int:
+    """``reconstruct --member NAME --write``: a member of the ensemble file as its engine file."""
+    from .ensemble import EnsembleFile, write_member_engine
+
+    ens = EnsembleFile.from_file(args.ensemble)
+    if not args.write:
+        raise CommandLineError("--member: give --write to write the member's engine file (-o, default "
+                               "results/ensemble/<member>/engine.yaml)")
+    out = args.output if args.output != DEFAULT_SEARCH_RECORD else f"results/ensemble/{args.member}/engine.yaml"
+    check_output(out, [args.ensemble, args.search], ".yaml")
+    path = write_member_engine(ens, args.member, out)
+    m = ens.member(args.member)
+    print(f"wrote member {m.name} (design {m.design}) of {args.ensemble} into {path}")
+    return 0
+
+
+def _cmd_choose_members(args, res, ds) -> None:
+    """``reconstruct --analyse RECORD --choose N``: the ensemble file of N members of the record."""
+    from .ensemble import EnsembleFile, choose_members, ensemble_text
+
+    base = EnsembleFile.from_file(args.ensemble, members_needed=False)  # its damping ranges, tolerance and selection seed
+    members, spread = choose_members(res, args.choose, base.selection_seed, base.tolerance, base.damping)
+    text = ensemble_text(members, spread, base.damping, base.search_file, args.analyse,
+                         int(ds.attrs.get("seed", res.space.options.seed)), base.tolerance, base.selection_seed,
+                         base.source)
+    Path(args.ensemble).write_text(text)
+    print(f"chose {len(members)} of {spread['candidates']} buildable designs within {100 * base.tolerance:g} % of "
+          f"Table 3 (discrepancy {spread['members_discrepancy']:.4g} against {spread['best_scoring_discrepancy']:.4g} "
+          f"for the best-scoring); wrote {args.ensemble}")
+
+
 def _cmd_reconstruct(args) -> int:
     import dataclasses
 
@@ -81,6 +112,10 @@ def _cmd_reconstruct(args) -> int:
             space = dataclasses.replace(space, options=dataclasses.replace(space.options, **changes))
         except ValueError as exc:
             raise CommandLineError(f"{args.search}: {exc}") from exc
+    if args.member:
+        return _cmd_ensemble_member(args)
+    if args.choose is not None and not args.analyse:
+        raise CommandLineError("--choose: give --analyse RECORD (the members come from a search's record)")
     if args.analyse:
         import xarray as xr
 
@@ -89,6 +124,9 @@ def _cmd_reconstruct(args) -> int:
         res = SearchResult.from_dataset(ds, space)
         print(f"rotorstudy reconstruct: the record {args.analyse} ({len(res.designs)} designs), analysed again",
               flush=True)
+        if args.choose is not None:
+            _cmd_choose_members(args, res, ds)
+            return 0
     else:
         check_output(args.output, [args.search, space.engine_path])
         o = space.options
@@ -140,6 +178,17 @@ def _cmd_table3(args) -> int:
     if args.figure:
         plot_mode_shapes(args.engine, args.figure)
     return 0
+
+
+#: where ``rotorstudy reconstruct`` writes its record unless told
+DEFAULT_SEARCH_RECORD = "results/reconstruction/search.nc"
+
+
+def positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}; allowed: a whole number >= 1")
+    return value
 
 
 class CommandLineError(ValueError):
@@ -338,8 +387,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     rc = sub.add_parser("reconstruct", help="search the values the paper leaves out against its linear results")
     rc.add_argument("search", help="search YAML file (format: config/README.md, 'Reconstruction search')")
-    rc.add_argument("-o", "--output", default="results/reconstruction/search.nc",
-                    help="netCDF file of every evaluated design")
+    rc.add_argument("-o", "--output", default=DEFAULT_SEARCH_RECORD,
+                    help="netCDF file of every evaluated design (with --member: the member's engine file)")
     rc.add_argument("--generations", type=int, default=None, help="generations (default: the search file's)")
     rc.add_argument("--seed", type=int, default=None, help="seed (default: the search file's)")
     rc.add_argument("--workers", type=int, default=None, help="processes (default: the search file's)")
@@ -349,7 +398,14 @@ def build_parser() -> argparse.ArgumentParser:
                     help="no new search: analyse this record of an earlier one again (its modes, its figure)")
     rc.add_argument("--modes", type=int, default=200,
                     help="how many of the best designs within Table 3's tolerance get their critical modes analysed")
-    rc.add_argument("--write", action="store_true", help="write the best design's values into the engine file")
+    rc.add_argument("--write", action="store_true",
+                    help="write the best design's values into the engine file (with --member: the member's "
+                         "engine file, -o)")
+    rc.add_argument("--member", default=None, help="no search: a member of the ensemble file (with --write)")
+    rc.add_argument("--ensemble", default="config/ensemble.yaml",
+                    help="the ensemble file: its members, damping ranges and tolerance (config/README.md)")
+    rc.add_argument("--choose", type=positive_int, default=None, metavar="N",
+                    help="with --analyse: choose N members of the record for spread and write the ensemble file")
     rc.set_defaults(func=_cmd_reconstruct)
 
     t = sub.add_parser("table3", help="the paper's Table 3 from the linear model")

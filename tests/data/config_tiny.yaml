@@ -29,6 +29,9 @@ studies:
     case: {supports: {variant: linear, sfds: []}, rub: {enabled: true, k_c: 1.0e9}}
     figures: {fig14a: {node: 5, spool: rotor1}}
 orbits: {studies: {linrub: {}}, rpm_step: 3000.0}
+conclusions:
+  claims: config/paper_conclusions.yaml
+  roles: {norub_stiff_small: norub, nlrub_r15_small: rub, linrub_high: linrub}
 vc:
   rpm: 3000.0
   group: group1

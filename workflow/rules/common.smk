@@ -33,10 +33,15 @@ PKG = HERE / "src" / "rotorstudy"
 LEAF_MODULES = {"plots": ["plots.py"], "comparison": ["comparison.py"], "linear": ["linear.py", "plots.py"],
                 "calibration": ["calibration.py"],
                 "cli": ["cli.py", "calibration.py", "linear.py", "plots.py", "study/branches.py", "reconstruction.py",
-                        "modal_energy.py"],
+                        "modal_energy.py", "ensemble.py"],
                 "modal_energy": ["modal_energy.py", "calibration.py", "linear.py", "plots.py"],
                 "reconstruction": ["reconstruction.py", "calibration.py", "modal_energy.py", "linear.py", "plots.py"],
-                "study.sfd": ["study/sfd.py"], "study.branches": ["study/branches.py"]}
+                "study.sfd": ["study/sfd.py"], "study.branches": ["study/branches.py"],
+                "conclusions": ["conclusions/__init__.py", "conclusions/criteria.py", "conclusions/ensemble.py",
+                                "conclusions/evidence.py", "conclusions/measures.py", "conclusions/table.py",
+                                "conclusions/verdicts.py", "comparison.py"],
+                "ensemble": ["ensemble.py", "reconstruction.py", "calibration.py", "modal_energy.py", "linear.py",
+                             "plots.py"]}
 _LEAF_FILES = {str(PKG / f) for files in LEAF_MODULES.values() for f in files}
 CORE_CODE = sorted(f for f in glob.glob(str(PKG / "**" / "*.py"), recursive=True)
                    + glob.glob(str(PKG / "**" / "*.yaml"), recursive=True) if f not in _LEAF_FILES)
@@ -131,6 +136,11 @@ def map_sweeps(name):
 
 PAPER = config.get("paper", True)  # the outputs that compare with the paper (false for another engine)
 CRITICAL_FIGURES = ("fig10a", "fig11a")  # the paper's first critical speeds are read from these
+# the studies that draw them, their figure specs (with the study) and their nodes
+CRITICAL_STUDIES = [s for s, spec in config["studies"].items() if any(f in spec["figures"] for f in CRITICAL_FIGURES)]
+CRITICAL_FIGURE_SPECS = {f: dict(spec["figures"][f], study=s) for s, spec in config["studies"].items()
+                         for f in CRITICAL_FIGURES if f in spec["figures"]}
+CRITICAL_NODES = sorted({spec["node"] for spec in CRITICAL_FIGURE_SPECS.values()})
 
 
 def all_outputs():
@@ -146,6 +156,8 @@ def all_outputs():
         out += study_figures(study)
         out += [f"{RES}/tables/regimes_{fig}.csv" for fig in config["studies"][study]["figures"]]
     out.append(f"{RES}/tables/steady_states.csv")
+    if PAPER and "conclusions" in config:
+        out += [f"{RES}/tables/conclusions.csv", f"{RES}/tables/conclusions.md"]
     out += [f"{RES}/figures/sweeps/{study}_{kind}.png" for study in STUDIES for kind in ("response", "waterfall")]
     for name in config.get("maps") or {}:
         out += [f"{RES}/figures/{name}.png", f"{RES}/tables/{name}.csv"]

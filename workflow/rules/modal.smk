@@ -49,8 +49,7 @@ rule engine_geometry:
 rule critical_speeds:
     input:
         engine=ENGINE,
-        sweeps=[f"{RES}/sweeps/{s}.nc" for s, spec in config["studies"].items()
-                if any(f in spec["figures"] for f in ("fig10a", "fig11a"))],
+        sweeps=[f"{RES}/sweeps/{s}.nc" for s in CRITICAL_STUDIES],
         campbell=f"{RES}/tables/campbell_crossings.csv",
         code=code("critical_speeds"),
     output:
@@ -59,11 +58,9 @@ rule critical_speeds:
         figure=report(f"{RES}/figures/critical_modes.png", caption="../report/critical_modes.rst",
                       category="Linear model"),
     params:
-        nodes=sorted({spec["figures"][f]["node"] for spec in config["studies"].values()
-                      for f in ("fig10a", "fig11a") if f in spec["figures"]}),
-        studies=[s for s, spec in config["studies"].items() if any(f in spec["figures"] for f in ("fig10a", "fig11a"))],
-        figures={f: dict(spec["figures"][f], study=s) for s, spec in config["studies"].items()
-                 for f in ("fig10a", "fig11a") if f in spec["figures"]},
+        nodes=CRITICAL_NODES,
+        studies=CRITICAL_STUDIES,
+        figures=CRITICAL_FIGURE_SPECS,
     log:
         f"{RES}/logs/critical_speeds.log",
     benchmark:

@@ -161,6 +161,37 @@ properties:
           properties:
             nodes: {type: array, items: {type: integer, minimum: 1}, minItems: 1}
             rotor: {type: string}
+  conclusions:
+    description: >
+      the paper's conclusions as criteria on this study's results (rotorstudy.conclusions): the claims
+      file, and which study of this config plays each role the criteria name
+    type: object
+    additionalProperties: false
+    required: [claims, roles]
+    properties:
+      claims: {type: string}
+      roles:
+        type: object
+        propertyNames:
+          enum: [norub_stiff_small, norub_stiff_large, norub_soft_small, linrub_high, linrub_low, nlrub_r15_small,
+                 nlrub_r10_small, nlrub_r15_large, nlrub_r10_large]
+        additionalProperties: {type: string}
+  ensemble:
+    description: >
+      `snakemake -j2 ensemble`: every member of the ensemble file (and the engine file itself, member
+      `default`) runs the conclusions' studies on a coarser grid and the SFD study, then the ensemble's tables
+    type: object
+    additionalProperties: false
+    required: [members, sweep]
+    properties:
+      members: {type: string}
+      results: {type: string, pattern: "^[A-Za-z0-9_][A-Za-z0-9_.-]*(/[A-Za-z0-9_][A-Za-z0-9_.-]*)*$"}
+      sweep:
+        type: object
+        additionalProperties: false
+        required: [rpm_step]
+        properties:
+          rpm_step: {$ref: "#/$defs/positive"}
   sfd:
     type: object
     additionalProperties: false

@@ -134,12 +134,51 @@ def validate_config(config: dict, schema_path, filename: str = "config/config.ya
                     problems.append(f"orbits.studies.{study}.extra_rpm[{i}]: {rpm!r} is not a speed of the study's "
                                     f"sweep; allowed: {grid[0]:g} to {grid[-1]:g} every "
                                     f"{sweep_settings(config, study)['rpm_step']:g} rpm")
+    problems += _conclusions_problems(config, root)
     figures = [f for st in config["studies"].values() for f in st["figures"]]
     for f in sorted({f for f in figures if figures.count(f) > 1}):
         problems.append(f"studies.*.figures.{f}: drawn by two studies; allowed: one study per figure")
     if not problems and root is not None:
         problems += _engine_reference_problems(config, Path(root))
     raise_problems(filename, list(dict.fromkeys(problems)), ConfigError)
+
+
+def _conclusions_problems(config: dict, root) -> list:
+    """The ``conclusions`` block: each role names a study of this config, and the claims file
+    exists (its contents are checked by the conclusions job's reader before it evaluates)."""
+    block = config.get("conclusions")
+    if not block:
+        return []
+    problems = [f"conclusions.roles.{role}: {name!r} is not a study of this config; allowed: "
+                f"{', '.join(config['studies'])}" for role, name in block["roles"].items() if name not in config["studies"]]
+    claims = Path(root or ".") / block["claims"]
+    if not claims.is_file():
+        problems.append(f"conclusions.claims: {block['claims']!r} is not a file (relative to the project root)")
+    return problems + _ensemble_problems(config, root)
+
+
+def _ensemble_problems(config: dict, root) -> list:
+    """The ``ensemble`` block: its members file exists, and its coarse grid divides the speed
+    range of every study the conclusions name."""
+    block = config.get("ensemble")
+    if not block:
+        return []
+    problems = []
+    if not (Path(root or ".") / block["members"]).is_file():
+        problems.append(f"ensemble.members: {block['members']!r} is not a file (relative to the project root)")
+    if "sfd" not in config:
+        problems.append("ensemble: needs the sfd block (each member's Tables 6-7); allowed: a config with sfd")
+    step = float(block["sweep"]["rpm_step"])
+    for study in sorted(set(config["conclusions"]["roles"].values()) & set(config["studies"])):
+        sw = sweep_settings(config, study)
+        span = (sw["rpm_stop"] - sw["rpm_start"]) / step
+        if not np.isfinite(span):
+            continue  # the sweep's own problem is reported
+        if abs(span - round(span)) > 1e-6 or round(span) < 1:
+            problems.append(f"ensemble.sweep.rpm_step: {step!r} does not divide study {study!r}'s speed range "
+                            f"({sw['rpm_start']:g}-{sw['rpm_stop']:g} rpm); allowed: a divisor of "
+                            f"{sw['rpm_stop'] - sw['rpm_start']:g}")
+    return problems
 
 
 def _config_key_of(config: dict, study: str) -> str:
