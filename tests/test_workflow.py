@@ -229,8 +229,10 @@ def test_the_report_has_the_tables_and_a_caption_per_figure(tiny_run, tmp_path):
     assert proc.returncode == 0, proc.stderr[-3000:]
     with zipfile.ZipFile(out) as z:
         html = next(z.read(n).decode() for n in z.namelist() if n.endswith("report.html"))
-    for table in ("table3.csv", "table6.csv", "table7.csv", "critical_speeds.csv", "steady_states.csv"):
+    for table in ("table3.csv", "table6.csv", "table7.csv", "critical_speeds.csv", "steady_states.csv",
+                  "conclusions.csv", "conclusions.md"):
         assert f'"results/tables/{table}"' in html, table
+    assert "The paper's conclusions (Section 5)" in html  # the conclusions' caption
     assert "Bifurcation diagram fig10a of the study" in html and "tiny: no rub" in html
     assert "Bifurcation diagram fig16a of the study" in html and "node 5" in html
 

@@ -30,6 +30,29 @@ for study in ("norub", "rub"):
         np.testing.assert_array_equal(a[var].values, b[var].values)
 print("SLURM and local gathered datasets are equal")
 
+# the tiny ensemble (one hand-made member and the engine file itself, two speeds a study) through
+# SLURM in the finished tiny study's directory, and the member's sweeps equal to a local run's
+ensemble = run_dir / "ensemble.yaml"
+ensemble.write_text(f"ensemble: {{members: {ROOT / 'tests' / 'data' / 'ensemble_tiny.yaml'}, "
+                    "sweep: {rpm_step: 6000.0}}\n")
+
+
+def smk_ensemble(work, *args):
+    return subprocess.run([sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), *args, "--configfile",
+                           str(TINY), str(ensemble), "--directory", str(work)], capture_output=True, text=True)
+
+
+p = smk_ensemble(local, "ensemble", "-j2")
+assert p.returncode == 0, p.stderr[-3000:]
+p = smk_ensemble(slurm, "ensemble", *slurm_args)
+assert p.returncode == 0, p.stderr[-5000:]
+for member in ("default", "m1"):
+    a = xr.load_dataset(local / "results" / "ensemble" / member / "sweeps" / "rub.nc")
+    b = xr.load_dataset(slurm / "results" / "ensemble" / member / "sweeps" / "rub.nc")
+    np.testing.assert_array_equal(a["peak_to_peak"].values, b["peak_to_peak"].values)
+assert (slurm / "results" / "ensemble" / "tables" / "ensemble_conclusions.csv").stat().st_size > 0
+print("the tiny ensemble through SLURM equals the local one")
+
 # a failure that only a job can have: the rub study's chunks need far more than the one-minute
 # time limit they are given (20000 revolutions of transient at 1024 steps each), so SLURM ends
 # their jobs; the run fails and names their logs, SLURM's log says why, and the other study completes

@@ -57,6 +57,6 @@ sinfo
 SLURM_ARGS=(--executor slurm --jobs 4 --slurm-status-command squeue --slurm-no-account
             --default-resources slurm_partition=test runtime=20 mem_mb=1000 --latency-wait 10)
 "$PY" "$ROOT/tests/cluster/check_slurm.py" "$RUN" "${SLURM_ARGS[@]}"
-echo "SLURM end-to-end: 2 passed, 0 failed"
+echo "SLURM end-to-end: 3 passed, 0 failed"
 # what .ci/run compares: commit this file with the change that was tested
 bash "$ROOT/tests/cluster/inputs_hash.sh" > "$ROOT/tests/cluster/last_passed"
