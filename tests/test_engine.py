@@ -204,7 +204,7 @@ def test_linearised_critical_speed_matches_a_nonlinear_run_up(engine_path):
 def test_the_engine_drawing_seats_every_bearing_and_states_the_model_masses(paper_engine):
     """engine_geometry.png: each bearing's inner ring reaches down to its journal (it was drawn
     from the raceway, clear of the shaft), and the title's shaft and disk masses are those of the
-    model's mass matrices, which the README quotes."""
+    model's mass matrices, which docs/model.md quotes."""
     import re
 
     import matplotlib
@@ -224,7 +224,7 @@ def test_the_engine_drawing_seats_every_bearing_and_states_the_model_masses(pape
         assert min(p.get_y() for p in mine) == pytest.approx(_outer_radius(e, b.rotor) * 1e3), b.name
         assert max(p.get_y() + p.get_height() for p in mine) == pytest.approx(b.r_outer * 1e3), b.name
     a = assemble(e)
-    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    readme = (Path(__file__).resolve().parents[1] / "docs" / "model.md").read_text()
     quoted = [float(x) for x in re.findall(r"\((\d+\.\d) kg of shaft\s+for (\d+\.\d) kg of disks\)", readme)[0]]
     quoted += [float(x) for x in re.findall(r"\((\d+\.\d) kg for (\d+\.\d) kg\s+of disks\)", readme)[0]]
     model = []
