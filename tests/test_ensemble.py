@@ -164,3 +164,49 @@ def test_the_ensemble_figures_draw_every_member_and_claim():
              "table7 mu = 0.0038": (40.0, "%", 39.9)} for m, v in (("default", 11000.0), ("m1", 12000.0), ("m2", 9000.0))}
     fig = quantities_figure(quantity_rows(q))
     assert len(fig.axes) == 3 and {t.get_text() for t in fig.legends[0].get_texts()} == {"members", "default engine", "paper"}
+
+
+# -- a Morris design as members ----------------------------------------------------------------------
+
+def test_morris_points_are_refit_to_table3_and_screened_in_closed_form(tmp_path):
+    """A Morris design over the rings' mass (between two members' values) and the Rayleigh factor:
+    every point's engine is refit to Table 3 by the engine file's calibration factors, so each
+    is a member like the ensemble's; the points read back from the written ensemble file; and a
+    number that is 5 x ln(rings) screens to mu* = 5 ln(upper / lower), the Rayleigh factor to 0."""
+    import dataclasses
+
+    from rotorstudy.ensemble import ensemble_text, morris_members
+    from rotorstudy.sensitivity import MorrisOptions, ensemble_factors, member_points, sensitivity_rows
+
+    search = tmp_path / "search.yaml"
+    doc = load_yaml((ROOT / "config" / "reconstruction.yaml").read_bytes())
+    keep = {k: doc["parameters"][k] for k in ("rings", "mount_front")}
+    search.write_text("engine: config/engine.yaml\nparameters:\n" + "".join(
+        f"  {k}: {json.dumps(v)}\n" for k, v in keep.items()))
+    base = EnsembleFile.from_file(TINY, root=ROOT)
+    base = dataclasses.replace(base, search_file=str(search), tolerance=0.01, damping=base.damping[2:],
+                               members=tuple(dataclasses.replace(base.members[0], name=f"h{i}",
+                                                                 factors={"rings": r, "mount_front": 1.0})
+                                             for i, r in enumerate((0.9, 1.2))))
+    opts = MorrisOptions(trajectories=2, levels=4, seed=3)
+    members, factors, x, failures = morris_members(base, opts, tmp_path / "work")
+    # mount_front is a calibration factor of the engine file: refit, not screened
+    assert [(f.name, f.lower, f.upper) for f in factors] == [("rings", 0.9, 1.2), ("rayleigh", 0.5, 2.0)]
+    assert len(members) == 6 and not failures, failures
+    for m in members:
+        assert max(abs(e) for e in m.table3_errors_percent) <= 1.0
+        assert set(m.calibration) == {"strut_front", "mount_front", "mount_rear"}
+    morris = dict(trajectories=2, levels=4, seed=3, bounds={f.name: (f.lower, f.upper) for f in factors})
+    out = tmp_path / "morris.yaml"
+    out.write_text(ensemble_text(members, {"points": 6}, base.damping, str(search), "", -1, 0.01, 7, "a test", morris))
+    back = EnsembleFile.from_file(out, root=ROOT)
+    engine = write_member_engine(back, "p3", tmp_path / "p3.yaml")
+    cal = load_yaml(engine.read_bytes())["calibration"]["factors"]
+    assert cal["mount_front"]["value"] == pytest.approx(members[2].calibration["mount_front"], rel=1e-5)
+    fx = ensemble_factors(back)
+    points = member_points(fx, back.members)
+    np.testing.assert_allclose(points, x, rtol=0, atol=1e-7)
+    numbers = [{"c": {"n": 5.0 * p[0]}} for p in points]  # 5 x ln(rings)
+    rows = {r["factor"]: r for r in sensitivity_rows(fx, points, numbers, opts)}
+    assert rows["rings"]["mu_star"] == pytest.approx(5.0 * np.log(1.2 / 0.9), rel=1e-6)
+    assert rows["rayleigh"]["mu_star"] == pytest.approx(0.0, abs=1e-9)

@@ -23,7 +23,7 @@ def test_morris_ranks_the_toy_factors_with_their_closed_form_effects():
     rows = indices(TOY, x, toy(x), opts)
     assert [r["factor"] for r in rows] == ["stiff", "soft"]
     stiff, soft = rows
-    # a linear factor: every elementary effect is its slope, so mu* = mu = 10 and sigma = 0
+    # a linear factor: every elementary effect is its slope times its range (1), so mu* = mu = 10 and sigma = 0
     assert stiff["mu_star"] == pytest.approx(10.0, rel=1e-9) and stiff["sigma"] == pytest.approx(0.0, abs=1e-9)
     # the quadratic one: the effect of a step d at x is 0.1 (2 x + d), within 0.1 x [d, 2 - d] for d = 2/3
     assert 0.1 * 2 / 3 - 1e-9 <= soft["mu_star"] <= 0.1 * (2 - 2 / 3) + 1e-9

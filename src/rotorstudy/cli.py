@@ -95,6 +95,37 @@ def _cmd_choose_members(args, res, ds) -> None:
           f"for the best-scoring); wrote {args.ensemble}")
 
 
+def _cmd_morris_members(args) -> int:
+    """``reconstruct --morris R -o FILE.yaml``: the points of a Morris design as an ensemble file."""
+    import tempfile
+
+    from .ensemble import EnsembleFile, ensemble_text, morris_members
+    from .sensitivity import MorrisOptions
+
+    if not str(args.output).endswith(".yaml") or args.output == DEFAULT_SEARCH_RECORD:
+        raise CommandLineError("--morris: give -o FILE.yaml, the ensemble file of the design's points")
+    check_output(args.output, [args.ensemble, args.search], ".yaml")
+    base = EnsembleFile.from_file(args.ensemble)  # its members span the screened ranges
+    try:
+        opts = MorrisOptions(trajectories=args.morris, levels=args.levels, seed=base.selection_seed)
+    except ValueError as exc:
+        raise CommandLineError(f"--morris/--levels: {exc}") from exc
+    with tempfile.TemporaryDirectory() as work:
+        members, factors, x, failures = morris_members(base, opts, work, progress=lambda m: print(f"  {m}", flush=True))
+    morris = dict(trajectories=opts.trajectories, levels=opts.levels, seed=opts.seed,
+                  bounds={f.name: (f.lower, f.upper) for f in factors})
+    Path(args.output).write_text(ensemble_text(members, {"points": len(members)}, base.damping, base.search_file, "",
+                                               -1, base.tolerance, base.selection_seed,
+                                               f"a Morris design of {len(factors)} factors over the range "
+                                               f"{args.ensemble}'s members span, {opts.trajectories} trajectories "
+                                               f"({len(members)} engines), each refit to Table 3",
+                                               morris))
+    print(f"wrote {len(members)} points of a Morris design over {len(factors)} factors into {args.output}")
+    for f in failures:
+        print(f"  not usable: {f}")
+    return 1 if failures else 0
+
+
 def _cmd_reconstruct(args) -> int:
     import dataclasses
 
@@ -114,6 +145,8 @@ def _cmd_reconstruct(args) -> int:
             raise CommandLineError(f"{args.search}: {exc}") from exc
     if args.member:
         return _cmd_ensemble_member(args)
+    if args.morris is not None:
+        return _cmd_morris_members(args)
     if args.choose is not None and not args.analyse:
         raise CommandLineError("--choose: give --analyse RECORD (the members come from a search's record)")
     if args.analyse:
@@ -404,6 +437,10 @@ def build_parser() -> argparse.ArgumentParser:
     rc.add_argument("--member", default=None, help="no search: a member of the ensemble file (with --write)")
     rc.add_argument("--ensemble", default="config/ensemble.yaml",
                     help="the ensemble file: its members, damping ranges and tolerance (config/README.md)")
+    rc.add_argument("--morris", type=positive_int, default=None, metavar="R",
+                    help="no search: a Morris design of R trajectories over the search's factors and the damping "
+                         "ranges, each point refit to Table 3, written as an ensemble file (-o FILE.yaml)")
+    rc.add_argument("--levels", type=positive_int, default=4, help="with --morris: grid levels per factor (even)")
     rc.add_argument("--choose", type=positive_int, default=None, metavar="N",
                     help="with --analyse: choose N members of the record for spread and write the ensemble file")
     rc.set_defaults(func=_cmd_reconstruct)

@@ -17,7 +17,7 @@ from __future__ import annotations
 import json
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -68,6 +68,7 @@ class Member:
     damping: dict
     table3_errors_percent: tuple
     critical_errors_percent: tuple
+    calibration: dict = field(default_factory=dict)  # the engine file's calibration factor values, refit
 
 
 @dataclass(frozen=True)
@@ -84,6 +85,7 @@ class EnsembleFile:
     members: tuple
     source: str = ""
     root: str = "."
+    morris: dict = field(default_factory=dict)  # the Morris design the members are the points of, if any
 
     def member(self, name: str) -> Member:
         for m in self.members:
@@ -110,7 +112,7 @@ class EnsembleFile:
         except OSError as exc:
             raise EngineError(f"{path}: cannot read the ensemble file: {exc}") from exc
         allowed = {"source", "search_file", "record", "search_seed", "tolerance", "selection_seed", "damping",
-                   "members", "spread"}
+                   "members", "spread", "morris"}
         bad = sorted(set(doc) - allowed)
         if bad:
             raise EngineError(f"{path}: {bad[0]}: unknown key; allowed: {', '.join(sorted(allowed))}")
@@ -145,11 +147,15 @@ class EnsembleFile:
             members.append(Member(str(m["name"]), int(m.get("design", -1)), {k: float(v) for k, v in m["factors"].items()},
                                   {k: float(v) for k, v in m["damping"].items()},
                                   tuple(float(e) for e in m.get("table3_errors_percent", [])),
-                                  tuple(float(e) for e in m.get("critical_errors_percent", []))))
+                                  tuple(float(e) for e in m.get("critical_errors_percent", [])),
+                                  {k: float(v) for k, v in (m.get("calibration") or {}).items()}))
         if not members and members_needed:
             raise EngineError(f"{path}: members: none; allowed: a list of members")
+        morris = dict(doc.get("morris") or {})
+        if morris and set(morris) != {"trajectories", "levels", "seed", "bounds"}:
+            raise EngineError(f"{path}: morris: {sorted(morris)}; allowed: trajectories, levels, seed, bounds")
         return cls(str(path), search_file, str(doc.get("record", "")), int(doc.get("search_seed", -1)), tol,
-                   int(doc["selection_seed"]), damping, tuple(members), str(doc.get("source", "")), str(root))
+                   int(doc["selection_seed"]), damping, tuple(members), str(doc.get("source", "")), str(root), morris)
 
 
 def _damping_range(name: str, spec: dict, where: str) -> DampingRange:
@@ -225,14 +231,19 @@ def choose_members(result: SearchResult, n: int, seed: int, tolerance: float, da
 
 
 def ensemble_text(members: list, spread: dict, damping: tuple, search_file: str, record: str, search_seed: int,
-                  tolerance: float, seed: int, source: str) -> str:
+                  tolerance: float, seed: int, source: str, morris: dict | None = None) -> str:
     """The ensemble file's text (YAML): its choice, its damping ranges and its members."""
     lines = ["# The ensemble: buildable engines within Table 3, chosen for spread over the reconstructed factors",
              "# (rotorstudy.ensemble.choose_members; written by `rotorstudy reconstruct --analyse RECORD --choose N`).",
              "# Members are chosen by linear criteria only; their damping is drawn within each range's source.",
              f"source: {_q(source)}", f"search_file: {search_file}", f"record: {record}",
              f"search_seed: {search_seed}", f"tolerance: {tolerance:g}", f"selection_seed: {seed}",
-             "spread: {" + ", ".join(f"{k}: {v:.6g}" for k, v in spread.items()) + "}", "damping:"]
+             "spread: {" + ", ".join(f"{k}: {v:.6g}" for k, v in spread.items()) + "}"]
+    if morris:
+        lines.append(f"morris: {{trajectories: {morris['trajectories']}, levels: {morris['levels']}, "
+                     f"seed: {morris['seed']}, bounds: {{"
+                     + ", ".join(f"{k}: [{lo:.9g}, {hi:.9g}]" for k, (lo, hi) in morris["bounds"].items()) + "}}")
+    lines.append("damping:")
     for r in damping:
         what = f"springs: {json.dumps(list(r.springs))}" if r.springs else f"components: {json.dumps(list(r.components))}"
         lines.append(f"  {r.name}: {{range: [{r.lower:g}, {r.upper:g}], file_value: {r.file_value:g}, {what},")
@@ -245,6 +256,8 @@ def ensemble_text(members: list, spread: dict, damping: tuple, search_file: str,
         lines.append("    damping: {" + ", ".join(f"{k}: {v:.4g}" for k, v in m.damping.items()) + "}")
         lines.append("    table3_errors_percent: [" + ", ".join(f"{e:.3f}" for e in m.table3_errors_percent) + "]")
         lines.append("    critical_errors_percent: [" + ", ".join(f"{e:.2f}" for e in m.critical_errors_percent) + "]")
+        if m.calibration:
+            lines.append("    calibration: {" + ", ".join(f"{k}: {v:.9g}" for k, v in m.calibration.items()) + "}")
     return "\n".join(lines) + "\n"
 
 
@@ -295,6 +308,10 @@ def write_member_engine(ensemble: EnsembleFile, name: str, out_path) -> Path:
     tmp = out.with_name(out.name + ".tmp")
     tmp.write_text(Path(space.engine_path).read_text())
     write_design(tmp, space, m.factors)
+    if m.calibration:  # a Morris point's own refit of the engine file's calibration factors
+        from .calibration import write_factors
+
+        write_factors(tmp, m.calibration)
     designed = load_yaml(tmp.read_bytes())
     lines = tmp.read_text().split("\n")
     component = None
@@ -322,3 +339,62 @@ def write_member_engine(ensemble: EnsembleFile, name: str, out_path) -> Path:
     tmp.write_text(text)
     tmp.replace(out)
     return out
+
+
+# -- a Morris design as members ----------------------------------------------------------------------
+
+def morris_members(ensemble: EnsembleFile, options, workdir, progress=None, bounds: str = "members") -> tuple:
+    """``(members, factors, design, failures)``: the points of a Morris design as members.
+
+    The screened factors are the search's parameters but those the engine file's calibration
+    refits (``calibration.factors``: their value is what brings Table 3 back) and the damping
+    ranges (:func:`rotorstudy.sensitivity.search_factors`). ``bounds``: ``"members"`` screens each
+    search factor over the range the ensemble file's members span (the plausible reconstructions:
+    over the search's whole bounds most points miss Table 3 even after the refit, measured: 6 of 8
+    points of a two-factor design over the rings' 0.5-3 and the overhang's 0.5-2), ``"search"``
+    over the search file's bounds. Each point's engine is refit to Table 3
+    by the calibration factors (:func:`rotorstudy.calibration.calibrate`, from the file's values),
+    so that every member meets Table 3 as the ensemble's do; ``failures`` names the points that
+    still miss Table 3 by more than the ensemble's tolerance or cannot be built (a screening needs
+    every point: narrow the bounds, or drop the factor, and draw again). ``workdir``: where the
+    points' engine files are written while they are refit.
+    """
+    import dataclasses
+
+    from .calibration import calibrate
+    from .sensitivity import design, search_factors, values
+
+    space = ensemble.search_space()
+    cal_names = set((load_yaml(Path(space.engine_path).read_bytes()).get("calibration") or {}).get("factors") or {})
+    kept = [p for p in space.parameters if p.name not in cal_names]
+    if bounds == "members":
+        spans = {p.name: [m.factors[p.name] for m in ensemble.members] for p in kept}
+        flat = [n for n, v in spans.items() if not v or min(v) == max(v)]
+        if flat:
+            raise EngineError(f"{ensemble.path}: members: {len(ensemble.members)} members do not span {flat}; "
+                              "allowed: members that differ in every screened factor (or bounds='search')")
+        kept = [dataclasses.replace(p, lower=min(spans[p.name]), upper=max(spans[p.name])) for p in kept]
+    elif bounds != "search":
+        raise EngineError(f"morris bounds: {bounds!r}; allowed: members, search")
+    factors = search_factors(dataclasses.replace(space, parameters=tuple(kept)), ensemble.damping)
+    x = design(factors, options)
+    members, failures = [], []
+    for k, row in enumerate(x):
+        v = values(factors, row)
+        member = Member(f"p{k + 1}", -1, {p.name: v.get(p.name, 1.0) for p in space.parameters},
+                        {r.name: v[r.name] for r in ensemble.damping}, (), ())
+        probe = dataclasses.replace(ensemble, members=(member,))
+        path = write_member_engine(probe, member.name, Path(workdir) / f"{member.name}.yaml")
+        fit = calibrate(path)
+        errs = fit.errors_percent
+        nf = len(fit.targets_hz)
+        short = any(mg.margin < 0 for mg in fit.margins)
+        if short or np.any(np.abs(errs[:nf]) > 100 * ensemble.tolerance):
+            failures.append(f"{member.name}: " + ("cannot be built" if short else
+                                                  f"Table 3 errors {np.round(errs[:nf], 2).tolist()} %"))
+        members.append(dataclasses.replace(member, calibration=fit.factors,
+                                           table3_errors_percent=tuple(float(e) for e in errs[:nf]),
+                                           critical_errors_percent=tuple(float(e) for e in errs[nf:])))
+        if progress:
+            progress(f"{k + 1} of {len(x)} points refit to Table 3")
+    return members, factors, x, failures

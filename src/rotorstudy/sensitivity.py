@@ -86,10 +86,11 @@ def values(factors: tuple, x: np.ndarray) -> dict:
 def indices(factors: tuple, x: np.ndarray, y: np.ndarray, options: MorrisOptions) -> list:
     """Morris indices of the measured numbers ``y`` (one per design point) over ``factors``.
 
-    Returns rows (dicts): ``factor``, ``mu_star`` (mean absolute elementary effect, in ``y``'s
-    unit per unit of the factor's problem scale: per e-fold of a log factor), its bootstrap 95 %
-    half-width ``mu_star_conf``, ``mu`` (signed mean) and ``sigma`` (spread: nonlinearity or
-    interaction), largest ``mu_star`` first.
+    Returns rows (dicts): ``factor``, ``mu_star`` (mean absolute elementary effect: SALib steps
+    in fractions of each factor's range, so it is the change of ``y`` across the factor's whole
+    screened range, on its log scale for a log factor), its bootstrap 95 % half-width
+    ``mu_star_conf``, ``mu`` (signed mean) and ``sigma`` (spread: nonlinearity or interaction),
+    largest ``mu_star`` first.
     """
     from SALib.analyze import morris as morris_analyze
 
@@ -102,3 +103,45 @@ def indices(factors: tuple, x: np.ndarray, y: np.ndarray, options: MorrisOptions
     rows = [dict(factor=f.name, mu_star=float(res["mu_star"][i]), mu_star_conf=float(res["mu_star_conf"][i]),
                  mu=float(res["mu"][i]), sigma=float(res["sigma"][i])) for i, f in enumerate(factors)]
     return sorted(rows, key=lambda r: -r["mu_star"])
+
+
+def ensemble_factors(ensemble) -> tuple:
+    """The screened factors of a Morris ensemble file (its ``morris.bounds``, in order): the
+    search's parameters on their log scale, the damping ranges linear."""
+    space = ensemble.search_space()
+    kinds = {f.name: f.log for f in search_factors(space, ensemble.damping)}
+    missing = [n for n in ensemble.morris["bounds"] if n not in kinds]
+    if missing:
+        raise ValueError(f"{ensemble.path}: morris.bounds: {missing} are neither search parameters nor damping "
+                         f"ranges; allowed: {', '.join(kinds)}")
+    return tuple(Factor(n, float(lo), float(hi), kinds[n]) for n, (lo, hi) in ensemble.morris["bounds"].items())
+
+
+def member_points(factors: tuple, members) -> np.ndarray:
+    """The design points (problem scale) of members, from their factor and damping values."""
+    rows = []
+    for m in members:
+        v = {**m.factors, **m.damping}
+        rows.append([math.log(v[f.name]) if f.log else v[f.name] for f in factors])
+    return np.array(rows)
+
+
+def sensitivity_rows(factors: tuple, x: np.ndarray, numbers: list, options: MorrisOptions) -> list:
+    """Per claim and measured number, the Morris indices over the factors.
+
+    ``numbers``: per design point (in the design's order), ``claim id -> {name: value}`` (the
+    ``numbers`` of its conclusions table). A number missing or not finite at some point is left
+    out (a screening needs every point), with a row saying so.
+    """
+    rows = []
+    first = numbers[0]
+    for claim, nums in first.items():
+        for name in nums:
+            y = np.array([float(p.get(claim, {}).get(name, np.nan)) for p in numbers])
+            if not np.all(np.isfinite(y)):
+                rows.append(dict(claim=claim, number=name, factor="", mu_star=np.nan, mu_star_conf=np.nan, mu=np.nan,
+                                 sigma=np.nan, note=f"{int(np.sum(~np.isfinite(y)))} of {len(y)} points without it"))
+                continue
+            for r in indices(factors, x, y, options):
+                rows.append(dict(claim=claim, number=name, **r, note=""))
+    return rows

@@ -33,7 +33,7 @@ PKG = HERE / "src" / "rotorstudy"
 LEAF_MODULES = {"plots": ["plots.py"], "comparison": ["comparison.py"], "linear": ["linear.py", "plots.py"],
                 "calibration": ["calibration.py"],
                 "cli": ["cli.py", "calibration.py", "linear.py", "plots.py", "study/branches.py", "reconstruction.py",
-                        "modal_energy.py", "ensemble.py"],
+                        "modal_energy.py", "ensemble.py", "sensitivity.py"],
                 "modal_energy": ["modal_energy.py", "calibration.py", "linear.py", "plots.py"],
                 "reconstruction": ["reconstruction.py", "calibration.py", "modal_energy.py", "linear.py", "plots.py"],
                 "study.sfd": ["study/sfd.py"], "study.branches": ["study/branches.py"],
@@ -41,7 +41,8 @@ LEAF_MODULES = {"plots": ["plots.py"], "comparison": ["comparison.py"], "linear"
                                 "conclusions/evidence.py", "conclusions/measures.py", "conclusions/table.py",
                                 "conclusions/verdicts.py", "comparison.py"],
                 "ensemble": ["ensemble.py", "reconstruction.py", "calibration.py", "modal_energy.py", "linear.py",
-                             "plots.py"]}
+                             "plots.py", "sensitivity.py"],
+                "sensitivity": ["sensitivity.py"]}
 _LEAF_FILES = {str(PKG / f) for files in LEAF_MODULES.values() for f in files}
 CORE_CODE = sorted(f for f in glob.glob(str(PKG / "**" / "*.py"), recursive=True)
                    + glob.glob(str(PKG / "**" / "*.yaml"), recursive=True) if f not in _LEAF_FILES)

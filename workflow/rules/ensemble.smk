@@ -8,7 +8,9 @@ import yaml
 ENS = config["ensemble"].get("results", f"{RES}/ensemble")
 ENSEMBLE_FILE = str(HERE / config["ensemble"]["members"])
 with open(ROOT / config["ensemble"]["members"]) as _f:
-    MEMBERS = ["default"] + [m["name"] for m in (yaml.safe_load(_f) or {}).get("members") or []]
+    _ENSEMBLE_DOC = yaml.safe_load(_f) or {}
+MEMBERS = ["default"] + [m["name"] for m in _ENSEMBLE_DOC.get("members") or []]
+MORRIS = bool(_ENSEMBLE_DOC.get("morris"))  # the members are the points of a Morris design
 ENS_STUDIES = CONCLUSION_STUDIES
 ENS_TARGETS = config.get("sfd", {"targets": {}})["targets"]
 
@@ -246,6 +248,26 @@ rule ensemble_tables:
         "../scripts/ensemble_tables.py"
 
 
+rule ensemble_sensitivity:
+    # a Morris ensemble's screening: each claim's numbers against each factor (rotorstudy.sensitivity)
+    input:
+        members=ENSEMBLE_FILE,
+        conclusions=[f"{ENS}/{m}/tables/conclusions.csv" for m in MEMBERS[1:]],
+        code=code("ensemble_sensitivity"),
+    output:
+        report(f"{ENS}/tables/ensemble_sensitivity.csv", caption="../report/ensemble.rst", category="Ensemble"),
+    params:
+        root=str(HERE),
+        members=MEMBERS[1:],
+    log:
+        f"{ENS}/logs/ensemble_sensitivity.log",
+    benchmark:
+        f"{ENS}/benchmarks/ensemble_sensitivity.tsv"
+    script:
+        "../scripts/ensemble_sensitivity.py"
+
+
 rule ensemble:
     input:
         rules.ensemble_tables.output,
+        [f"{ENS}/tables/ensemble_sensitivity.csv"] if MORRIS else [],
