@@ -68,6 +68,27 @@ def test_modal_cli_json(engine_path):
         assert abs(f / paper - 1) < 0.01
 
 
+@pytest.mark.parametrize("speed", ["0", "10000"])
+def test_modal_cli_table_and_json_list_the_same_modes(engine_path, speed):
+    """`-n 3` gives three modes in the table and in --json, the same frequencies (at standstill
+    an x/y pair is one mode; at speed its backward and forward branches are two)."""
+    def run(*extra):
+        return subprocess.run([sys.executable, "-m", "rotorstudy.cli", "modal", str(engine_path), "--speed", speed,
+                               "-n", "3", *extra], capture_output=True, text=True, check=True).stdout
+
+    rows = [line.split() for line in run().splitlines() if line.strip() and line.split()[0].isdigit()]
+    freqs = json.loads(run("--json"))
+    assert [int(r[0]) for r in rows] == [1, 2, 3] and len(freqs) == 3
+    np.testing.assert_allclose([float(r[1]) for r in rows], freqs, atol=5e-4)
+
+
+@pytest.mark.parametrize("ratio", ["0", "-1.5", "inf"])
+def test_modal_cli_refuses_a_speed_ratio_that_is_not_positive(engine_path, ratio):
+    proc = subprocess.run([sys.executable, "-m", "rotorstudy.cli", "modal", str(engine_path), "--ratio", ratio],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2 and "allowed: a finite number > 0" in proc.stderr and "Traceback" not in proc.stderr
+
+
 def test_speed_splits_modes_into_backward_and_forward(paper_engine):
     from rotorstudy.engine import spool_speeds
 

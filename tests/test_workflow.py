@@ -157,6 +157,17 @@ def test_a_tiny_ensemble_end_to_end(tiny_run, tmp_path):
     assert float(t3["value_m1"]) != float(t3["default"])  # another engine
     for fig in ("ensemble_conclusions.png", "ensemble_quantities.png"):
         assert (ens / "figures" / fig).stat().st_size > 0
+    # the report of the study and the ensemble together has the ensemble's tables
+    import zipfile
+
+    out = tmp_path / "report.zip"
+    proc = smk("--report", str(out), "all", "ensemble", "--configfile", str(TINY), str(extra), "--directory",
+               str(tiny_run), snakefile=tiny_run.parent / "Snakefile")
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    with zipfile.ZipFile(out) as z:
+        html = next(z.read(n).decode() for n in z.namelist() if n.endswith("report.html"))
+    for table in ("tables/conclusions.csv", "ensemble/tables/ensemble_conclusions.csv", "ensemble/tables/ensemble.md"):
+        assert f'"results/{table}"' in html, table
 
 
 def test_the_command_says_what_the_study_reached(tiny_run):

@@ -25,10 +25,14 @@ def _cmd_modal(args) -> int:
 
     print(f"# {engine.name}: linear model at {reference_spool(engine)} {args.speed:g} rpm")
     print(f"{'mode':>4} {'f_n (Hz)':>12} {'f_d (Hz)':>12} {'zeta':>9}  whirl")
-    for i, (f, fd, z, w) in enumerate(zip(modes.frequency_hz, modes.damped_hz, modes.damping_ratio, modes.whirl)):
-        if i >= 2 * args.n:
+    shown, last = 0, None
+    for f, fd, z, w in zip(modes.frequency_hz, modes.damped_hz, modes.damping_ratio, modes.whirl):
+        if last is not None and abs(f - last) <= 1e-7 * max(abs(f), 1.0):
+            continue  # the same frequency as the row before (an x/y pair at standstill): one mode, as --json
+        if shown >= args.n:
             break
-        print(f"{i + 1:>4} {f:12.3f} {fd:12.3f} {z:9.5f}  {w}")
+        shown, last = shown + 1, f
+        print(f"{shown:>4} {f:12.3f} {fd:12.3f} {z:9.5f}  {w}")
     return 0
 
 
@@ -217,6 +221,13 @@ def _cmd_table3(args) -> int:
 DEFAULT_SEARCH_RECORD = "results/reconstruction/search.nc"
 
 
+def positive_float(text: str) -> float:
+    value = float(text)
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"{text!r}; allowed: a finite number > 0")
+    return value
+
+
 def positive_int(text: str) -> int:
     value = int(text)
     if value < 1:
@@ -398,10 +409,11 @@ def build_parser() -> argparse.ArgumentParser:
     m = sub.add_parser("modal", help="natural frequencies of the linear model at a speed")
     m.add_argument("engine", help="engine YAML file (format: config/README.md)")
     m.add_argument("--speed", type=float, default=0.0, help="reference spool (speed ratio 1) speed, rpm")
-    m.add_argument("--ratio", type=float, default=None, help="speed ratio omega1/omega2 (default: engine file)")
+    m.add_argument("--ratio", type=positive_float, default=None, help="speed ratio omega1/omega2 (default: engine file)")
     m.add_argument("--json", action="store_true", help="print a JSON list of natural frequencies (Hz), lowest first")
     m.add_argument("--undamped", action="store_true", help="leave out the damping matrix")
-    m.add_argument("-n", type=int, default=10, help="how many frequencies")
+    m.add_argument("-n", type=positive_int, default=10,
+                   help="how many modes (distinct frequencies; at standstill an x/y pair is one), in both outputs")
     m.set_defaults(func=_cmd_modal)
 
     c = sub.add_parser("campbell", help="Campbell diagram and critical speeds")
@@ -409,7 +421,7 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("-o", "--output", default="results/figures/campbell.png", help="PNG file of the diagram")
     c.add_argument("--max-rpm", type=float, default=42300.0, help="top of the speed axis (reference spool), rpm")
     c.add_argument("--points", type=int, default=61, help="speeds computed from 0 to --max-rpm")
-    c.add_argument("--ratio", type=float, default=None, help="speed ratio omega1/omega2 (default: engine file)")
+    c.add_argument("--ratio", type=positive_float, default=None, help="speed ratio omega1/omega2 (default: engine file)")
     c.set_defaults(func=_cmd_campbell)
 
     k = sub.add_parser("calibrate", help="fit the engine file's calibration factors to its target frequencies")
