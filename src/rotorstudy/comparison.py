@@ -1,12 +1,11 @@
 """Regime tables of the bifurcation studies and their comparison with the paper's text."""
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 
 from .analysis.regimes import REGIMES, VERDICTS, regime_intervals
-from .io import LEAST_STEPS, WORK_COUNTS, unsettled, write_csv
+from .io import LEAST_STEPS, WORK_COUNTS, unsettled, write_csv, write_text
 
 
 def regime_class(label: str) -> str:
@@ -111,11 +110,7 @@ def write_comparison_markdown(comparisons: list, path) -> None:
                 diff = "-" if np.isnan(b["difference_rpm"]) else f"{b['difference_rpm']:+.0f}"
                 lines.append(f"| {b['paper_rpm']:.0f} | {b['paper']} | {ours} | {b['ours']} | {diff} |")
             lines.append("")
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text("\n".join(lines) + "\n")
-    tmp.replace(path)
+    write_text(path, "\n".join(lines) + "\n")
 
 
 def steady_state_rows(datasets: dict) -> list:

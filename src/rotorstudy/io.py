@@ -389,6 +389,15 @@ def read_csv(path) -> list:
         return list(csv.DictReader(line for line in fh if not line.startswith("#")))
 
 
+def write_text(path, text: str) -> None:
+    """Write a text file (a markdown table, say) atomically, its folder made if missing."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(text)
+    tmp.replace(path)
+
+
 def write_csv(path, rows: list, fieldnames: list, comments: list) -> None:
     """Write ``rows`` (dicts) as CSV under ``# comment`` header lines, atomically."""
     import csv

@@ -9,11 +9,10 @@ counted in it.
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import numpy as np
 
-from ..io import write_csv
+from ..io import write_csv, write_text
 
 #: the member that is the engine file as it is
 DEFAULT = "default"
@@ -120,11 +119,7 @@ def write_ensemble_tables(conclusions: list, quantities: list, csv_conclusions, 
     for q in quantities:
         cells = [_fmt(q[k]) for k in ("paper", "default", "min", "median", "max")]
         lines.append(f"| {q['quantity']} | {q['unit']} | " + " | ".join(cells) + f" | {'yes' if q['paper_within_spread'] else 'no'} |")
-    path = Path(md_path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text("\n".join(lines) + "\n")
-    tmp.replace(path)
+    write_text(md_path, "\n".join(lines) + "\n")
 
 
 def _fmt(x) -> str:

@@ -7,7 +7,7 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..io import write_csv
+from ..io import write_csv, write_text
 from ..yamlio import load_yaml
 from .criteria import CRITERIA
 from .evidence import Evidence, FigureSpec, study_evidence
@@ -142,11 +142,7 @@ def write_conclusions(findings: list, csv_path, md_path, title: str, provenance:
     lines += ["", "## Criteria", ""]
     for f in findings:
         lines += [f"- **{f.id}** ({f.verdict}): {f.criterion}." + ("" if f.verdict == "holds" else f" Why: {f.why}.")]
-    path = Path(md_path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text("\n".join(lines) + "\n")
-    tmp.replace(path)
+    write_text(md_path, "\n".join(lines) + "\n")
 
 
 def _cell(text: str) -> str:
