@@ -280,6 +280,13 @@ def _drop_study_key(study, key):
 
 
 CONFIG_CASES = [
+    (_edit(("studies", "norub_g1_c1um", "case", "bearing_clearance"), 5),
+     r"studies\.norub_g1_c1um\.case\.bearing_clearance: 5 m is not a rolling bearing's radial clearance .*"
+     r"allowed: 1e-08 to 0\.001 m; did you mean 5e-06 m \(5 um\)\?"),
+    (_edit(("defaults", "unbalance"), [{"node": 5, "value": 10.0}]),
+     r"defaults\.unbalance\[0\]\.value: 10 kg m is not an unbalance .*did you mean 1e-05 kg m \(10 g mm\)"),
+    (_edit(("maps", "rub_stiffness_map", "parameter", "values"), [1e8, 1e15]),
+     r"maps\.rub_stiffness_map\.parameter\.values\[1\]: 1e\+15 N/m is not a blade-casing contact stiffness"),
     (_edit(("conclusions", "roles", "linrub_high"), "linrub_kc_hihg"),
      r"conclusions\.roles\.linrub_high: 'linrub_kc_hihg' is not a study of this config; allowed: norub_g1_c1um"),
     (_edit(("conclusions", "roles", "linrub_fast"), "linrub_kc_high"), r"conclusions\.roles: .*linrub_fast"),
@@ -428,3 +435,16 @@ def test_every_cli_argument_has_help_text():
             if isinstance(action, argparse._HelpAction):
                 continue
             assert action.help, f"rotorstudy {name}: {action.dest} has no help"
+
+
+def test_a_meant_implausible_value_is_let_through_by_naming_its_key():
+    """allow_implausible: the rare real case outside a physical range passes when its key is listed
+    (and only that key)."""
+    config = copy.deepcopy(CONFIG_DOC)
+    config["studies"]["norub_g1_c1um"]["case"]["bearing_clearance"] = 2e-3
+    config["studies"]["norub_g1_c10um"]["case"]["bearing_clearance"] = 2e-3
+    config["allow_implausible"] = ["studies.norub_g1_c1um.case.bearing_clearance"]
+    with pytest.raises(ConfigError) as err:
+        validate_config(config, ROOT / "workflow" / "schemas" / "config.schema.yaml", root=ROOT)
+    assert "studies.norub_g1_c10um.case.bearing_clearance" in str(err.value)
+    assert "studies.norub_g1_c1um." not in str(err.value)

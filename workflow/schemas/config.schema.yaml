@@ -31,6 +31,12 @@ properties:
       draw the outputs that compare with the paper (Table 3, Fig 7, the critical speeds, regimes_vs_paper.md);
       false for another engine's study. Default true.
     type: boolean
+  allow_implausible:
+    description: >
+      case keys (as the messages name them, e.g. studies.my_study.case.bearing_clearance) whose value
+      is meant although it lies outside the physical range rotorstudy.study.plausible gives
+    type: array
+    items: {type: string}
   support_groups:
     type: object
     minProperties: 1

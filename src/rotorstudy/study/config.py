@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..yamlio import key_path, load_yaml, non_finite_numbers, raise_problems, schema_problems
+from .plausible import plausibility_problems
 
 class ConfigError(ValueError):
     """A workflow config that cannot be run; the message names the key."""
@@ -84,11 +85,26 @@ def validate_config(config: dict, schema_path, filename: str = "config/config.ya
     groups = config["support_groups"]
     blocks = [(f"studies.{k}", v) for k, v in config["studies"].items()]
     blocks += [(k, config[k]) for k in ("vc", "sfd") if k in config]
+    problems += schema_problems(config["defaults"], partial_case, ("defaults",))
+    allowed = set(config.get("allow_implausible") or [])
+    problems += plausibility_problems(config["defaults"], ("defaults",), allowed)
     for m, spec in (config.get("maps") or {}).items():
         blocks += [(f"maps.{m}.variants.{v}", b) for v, b in spec["variants"].items()]
-    problems += schema_problems(config["defaults"], partial_case, ("defaults",))
+        # the map's values are the case key's values: the same ranges
+        as_case = {}
+        *head, last = spec["parameter"]["key"].split(".")
+        node = as_case
+        for k in head:
+            node = node.setdefault(k, {})
+        for i, value in enumerate(spec["parameter"]["values"]):
+            node[last] = value
+            key = f"maps.{m}.parameter.values[{i}]"
+            if key not in allowed:
+                problems += [p.replace(f"maps.{m}.parameter.{spec['parameter']['key']}", key)
+                             for p in plausibility_problems(as_case, ("maps", m, "parameter"), set())]
     for where, block in blocks:
         problems += schema_problems(block.get("case", {}), partial_case, (*where.split("."), "case"))
+        problems += plausibility_problems(block.get("case", {}), (*where.split("."), "case"), allowed)
         g = block.get("group")
         if g is not None and g not in groups:
             problems.append(f"{where}.group: unknown support group {g!r}; allowed: {', '.join(groups)}")
