@@ -401,6 +401,18 @@ def test_example_engine_and_study(tmp_path):
     assert float(ds["rpm"].values[-1]) == 12000.0
 
 
+def test_the_example_case_file_runs_one_operating_point(tmp_path):
+    """examples/rub_rig/case.yaml with `rotorstudy run`, as its header says: the case's engine is
+    found beside the case file, the point settles, and the dataset names its case and units."""
+    out = tmp_path / "case.nc"
+    proc = subprocess.run([sys.executable, "-m", "rotorstudy.cli", "run", str(ROOT / "examples" / "rub_rig" / "case.yaml"),
+                           "--speed", "9000", "-o", str(out)], capture_output=True, text=True, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    ds = xr.load_dataset(out)
+    assert ds.attrs["settling_verdict"] == "settled" and "rub_rig" in ds.attrs["engine_file"]
+    assert ds["displacement"].attrs["units"] == "m"
+
+
 def test_periodic_branches_target(tiny_run, tmp_path):
     """`snakemake -j2 branches` (not part of the default target) shoots the periodic orbits of
     the `orbits` studies from the gathered sweeps: a branch dataset, a bifurcation table, the
