@@ -155,6 +155,7 @@ def test_a_tiny_ensemble_end_to_end(tiny_run, tmp_path):
     t3 = quantities["table3 mode 1"]
     assert float(t3["paper"]) == 140.73 and float(t3["min"]) == float(t3["max"]) == float(t3["value_m1"])
     assert float(t3["value_m1"]) != float(t3["default"])  # another engine
+    assert float(quantities["critical mode rotor1"]["default"]) > 0  # the mode the critical speed is
     for fig in ("ensemble_conclusions.png", "ensemble_quantities.png"):
         assert (ens / "figures" / fig).stat().st_size > 0
     # the report of the study and the ensemble together has the ensemble's tables

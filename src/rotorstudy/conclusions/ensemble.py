@@ -57,7 +57,8 @@ def _number(x) -> float:
 def member_quantities(table3: list, critical: list, sfd: dict, conclusions: list) -> dict:
     """One member's quantities: ``name -> (value, unit, paper value)``.
 
-    Table 3's frequencies, the first critical speeds (run-up sweep and linearised), each SFD
+    Table 3's frequencies, the first critical speeds (run-up sweep and linearised) and the
+    frequency of the mode each is (``mode_frequency_hz``: the paper gives none), each SFD
     efficiency (run-up branch, at the no-oil resonance) and each figure's regime agreement.
     """
     out = {}
@@ -66,6 +67,8 @@ def member_quantities(table3: list, critical: list, sfd: dict, conclusions: list
     for r in critical:
         out[f"critical speed {r['spool']} (sweep)"] = (_number(r.get("sweep_rpm")), "rpm", _number(r["paper_rpm"]))
         out[f"critical speed {r['spool']} (linearised)"] = (_number(r["linearised_rpm"]), "rpm", _number(r["paper_rpm"]))
+        if "mode_frequency_hz" in r:  # the mode of the linearised engine that the critical speed is
+            out[f"critical mode {r['spool']}"] = (_number(r["mode_frequency_hz"]), "Hz", float("nan"))
     for table, rows in sfd.items():
         for r in rows:
             out[f"{table} {r['parameter']} = {_number(r['value_si']):g}"] = (
