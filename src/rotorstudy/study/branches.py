@@ -26,7 +26,7 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
     the orbit's peak-to-peak at the recorded nodes; ``changes`` one dict per located change.
     """
     from ..orbits import ContinuationOptions, ShootingOptions, continuation, stability
-    from ..solver.engine_orbits import EngineOrbits, orbit_record
+    from ..solver.engine_orbits import EngineOrbits
 
     case = case_from_dict(dict(case_doc, name=name), name)
     engine = load_engine(case.engine_path, overrides=case.engine_overrides())
@@ -42,13 +42,45 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
                                   shooting=ShootingOptions(multipliers=k, stall_updates=STALL_UPDATES))
     branch = continuation(orbits.problem(restart=method == "natural"), np.concatenate([state.q, state.v]), rpms,
                           options, name=case.name)
-    points, changes = branch.points, branch.changes
-    rpms = np.array([pt.parameter for pt in points])
+    points = branch.points
+    pp, sections = _orbit_samples(case, engine, system, angles, points)
+    verdict = [stability(pt.multipliers) if pt.converged else "not converged" for pt in points]
+    settled = [orbits.settled_if_run(pt.parameter) for pt in points]
+    sig = orbits.lyapunov_sigmas
+    # the longer test where shooting and the settled state's exponent leave a speed undecided
+    longer = [orbits.longer_test(pt.parameter) if st is not None and orbit_state(pt, v, st, sig) == ORBIT_STATES[4]
+              else None for pt, v, st in zip(points, verdict, settled)]
+    ds = _branch_dataset(points, verdict, settled, longer, pp, sections, orbits, list(case.record_nodes), k,
+                         reference_spool(engine))
+    ds.attrs.update(case_provenance(case, engine, {
+        "study": name,
+        "forcing_period_revolutions": float(system.forcing_period() or float("nan")),
+        "steps_per_revolution": int(system.steps_per_revolution),
+        "method": "shooting (Newton-GMRES) on the forcing-period map of the whole state from the settled "
+                  f"time integration at the first speed; {method} continuation",
+        "folds_rpm": " ".join(f"{f:.1f}" for f in branch.folds),
+        "longer_lyapunov_revolutions": orbits.longer_revolutions,
+        "longer_record_revolutions": orbits.longer_record_revolutions,
+        "units": "SI; rpm for speeds"}))
+    rows = [dict(rpm=c["parameter"], rpm_low=c["interval"][0], rpm_high=c["interval"][1], type=c["type"],
+                 largest_multiplier_low=float(np.abs(c["multipliers_low"]).max()),
+                 largest_multiplier_high=float(np.abs(c["multipliers_high"]).max()),
+                 multipliers_high=" ".join(f"{m:.4g}" for m in c["multipliers_high"]), note=c.get("note", ""))
+            for c in branch.changes]
+    return ds, rows
+
+
+def _orbit_samples(case, engine, system, angles, points) -> tuple:
+    """``(peak_to_peak, sections)`` of each converged orbit of ``points`` at the recorded nodes:
+    its peak-to-peak over one forcing period (speed, node, x/y) and its samples at the sweeps'
+    Poincare section once per common period of the spools (NaN where shooting did not converge)."""
+    from ..solver.engine_orbits import orbit_record
+
     nodes = list(case.record_nodes)
     dofs = [(nd, d) for nd in nodes for d in ("x", "y")]
-    pp = np.full((len(rpms), len(nodes), 2), np.nan)
+    pp = np.full((len(points), len(nodes), 2), np.nan)
     n_common = _orbit_section_count(system)
-    sections = np.full((len(rpms), n_common, len(nodes), 2), np.nan)
+    sections = np.full((len(points), n_common, len(nodes), 2), np.nan)
     like = None
     for i, pt in enumerate(points):
         if not pt.converged:
@@ -61,17 +93,18 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
                      newton_per_step=float("nan"), eps_peak=float("nan"))
         if "common" in like.sections():
             sections[i] = section_samples(like, rec, n_common)["common"].reshape(n_common, len(nodes), 2)
-    mu = np.array([pt.multipliers for pt in points])
-    verdict = [stability(pt.multipliers) if pt.converged else "not converged" for pt in points]
-    settled = [orbits.settled_if_run(pt.parameter) for pt in points]
+    return pp, sections
+
+
+def _branch_dataset(points, verdict, settled, longer, pp, sections, orbits, nodes, k, spool) -> xr.Dataset:
+    """The branch as a dataset (dimension ``rpm``): per orbit the shooting's outcome, the settled
+    state's and the longer test's numbers, the multipliers, the state, the orbit's samples."""
     sig = orbits.lyapunov_sigmas
-    # the longer test where shooting and the settled state's exponent leave a speed undecided
-    longer = [orbits.longer_test(pt.parameter) if st is not None and orbit_state(pt, v, st, sig) == ORBIT_STATES[4]
-              else None for pt, v, st in zip(points, verdict, settled)]
     ds_state = [orbit_state(pt, v, st, sig, lt) for pt, v, st, lt in zip(points, verdict, settled, longer)]
+    mu = np.array([pt.multipliers for pt in points])
+    rpms = np.array([pt.parameter for pt in points])
     ds = xr.Dataset(coords={
-        "rpm": ("rpm", np.asarray(rpms, float), {"units": "rpm",
-                                                 "long_name": f"{reference_spool(engine)} (reference spool) speed"}),
+        "rpm": ("rpm", np.asarray(rpms, float), {"units": "rpm", "long_name": f"{spool} (reference spool) speed"}),
         "node": ("node", np.array(nodes)), "direction": ("direction", np.array(["x", "y"])),
         "multiplier": ("multiplier", np.arange(k), {"long_name": "rank by modulus"}),
     })
@@ -123,22 +156,7 @@ def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: floa
     ds["poincare_common"] = (("rpm", "sample_common", "node", "direction"), sections, {
         "units": "m", "long_name": "the orbit at the Poincare section once per common period of the spools "
                                    "(the sweeps' section), over one forcing period"})
-    ds.attrs.update(case_provenance(case, engine, {
-        "study": name,
-        "forcing_period_revolutions": float(system.forcing_period() or float("nan")),
-        "steps_per_revolution": int(system.steps_per_revolution),
-        "method": "shooting (Newton-GMRES) on the forcing-period map of the whole state from the settled "
-                  f"time integration at the first speed; {method} continuation",
-        "folds_rpm": " ".join(f"{f:.1f}" for f in branch.folds),
-        "longer_lyapunov_revolutions": orbits.longer_revolutions,
-        "longer_record_revolutions": orbits.longer_record_revolutions,
-        "units": "SI; rpm for speeds"}))
-    rows = [dict(rpm=c["parameter"], rpm_low=c["interval"][0], rpm_high=c["interval"][1], type=c["type"],
-                 largest_multiplier_low=float(np.abs(c["multipliers_low"]).max()),
-                 largest_multiplier_high=float(np.abs(c["multipliers_high"]).max()),
-                 multipliers_high=" ".join(f"{m:.4g}" for m in c["multipliers_high"]), note=c.get("note", ""))
-            for c in changes]
-    return ds, rows
+    return ds
 
 
 #: shooting gives up when the residual has not halved over this many Newton updates in a row
