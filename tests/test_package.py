@@ -18,7 +18,7 @@ def test_numba_cache_is_keyed_on_every_kernel_source_file(tmp_path):
     kernels.write_text(kernels.read_text() + "\n# edited\n")
     assert rotorstudy._source_hash(pkg) != before
     edited = rotorstudy._source_hash(pkg)
-    plots = pkg / "plots.py"
+    plots = pkg / "plots" / "sweeps.py"
     plots.write_text(plots.read_text() + "\n# edited\n")
     assert rotorstudy._source_hash(pkg) == edited
     assert os.environ["NUMBA_CACHE_DIR"].endswith(rotorstudy._source_hash())

@@ -181,7 +181,8 @@ def test_a_sweep_dataset_is_what_its_declarations_say():
     # what the modules that read sweeps index them by is declared (or a coordinate)
     src = Path(__file__).resolve().parents[1] / "src" / "rotorstudy"
     coords = {"rpm", "node", "direction", "order", "branch", "frequency", "time"}
-    for module in ("plots.py", "comparison.py", "calibration.py", "study/sfd.py"):
+    for module in ("plots/sweeps.py", "plots/branches.py", "plots/cases.py", "plots/machine.py", "comparison.py",
+                   "calibration.py", "study/sfd.py"):
         for name in re.findall(r'(?:sweep|sel|ds|chunk|first|fine|none|case)\["(\w+)"\]', (src / module).read_text()):
             if name in coords or name.startswith(("poincare_", "rpm_", "static_")):
                 continue

@@ -442,13 +442,13 @@ def test_periodic_branches_target(tiny_run, tmp_path):
     assert by_fig[("fig14a", "Neimark-Sacker")]["verdict"] == "outside the speeds of the branch"
     assert by_fig[("fig10a", "period-doubling")]["verdict"] == "no periodic branch computed for this study"
     assert {r["figure"] for r in routes} == {"fig10a", "fig11a", "fig14a", "fig16a"}
-    # an edit of plots.py redraws the branch figures and shoots nothing again
+    # an edit of the branch figures' module redraws them and shoots nothing again
     import re
     import shutil
 
     copy = tmp_path / "project"
     shutil.copytree(tiny_run.parent, copy, symlinks=True)
-    plots = copy / "src" / "rotorstudy" / "plots.py"
+    plots = copy / "src" / "rotorstudy" / "plots" / "branches.py"
     plots.write_text(plots.read_text() + "\n# edited\n")
     proc = tiny(copy / "run", "-n", "branches")
     planned = set(re.findall(r"^rule (\w+):", proc.stdout + proc.stderr, re.M))

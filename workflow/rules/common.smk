@@ -27,22 +27,30 @@ except ConfigError as exc:  # a bad config is the user's to fix: the message, no
 # Every rule depends on the package code its script runs, so a change in src/rotorstudy reruns
 # what it can change (numba caches are not inputs): the core (engine, forces, solver, analysis,
 # study.config, study.sweep, io, yamlio) for every rule, and each leaf module (which no core module imports,
-# tests/test_package.py) only for the rules whose scripts import it: an edit of plots.py
-# redraws the figures and recomputes nothing.
+# tests/test_package.py) only for the rules whose scripts import it: an edit of plots/ redraws the
+# figures and recomputes nothing.
 PKG = HERE / "src" / "rotorstudy"
-LEAF_MODULES = {"plots": ["plots.py"], "comparison": ["comparison.py"], "linear": ["linear.py", "plots.py"],
-                "calibration": ["calibration.py"],
-                "cli": ["cli.py", "calibration.py", "linear.py", "plots.py", "study/branches.py", "reconstruction.py",
-                        "modal_energy.py", "ensemble.py", "sensitivity.py"],
-                "modal_energy": ["modal_energy.py", "calibration.py", "linear.py", "plots.py"],
-                "reconstruction": ["reconstruction.py", "calibration.py", "modal_energy.py", "linear.py", "plots.py"],
-                "study.sfd": ["study/sfd.py"], "study.branches": ["study/branches.py"],
-                "conclusions": ["conclusions/__init__.py", "conclusions/criteria.py", "conclusions/ensemble.py",
-                                "conclusions/evidence.py", "conclusions/measures.py", "conclusions/table.py",
-                                "conclusions/verdicts.py", "comparison.py"],
-                "ensemble": ["ensemble.py", "reconstruction.py", "calibration.py", "modal_energy.py", "linear.py",
-                             "plots.py", "sensitivity.py"],
-                "sensitivity": ["sensitivity.py"]}
+LEAF_MODULES = {"plots": ["plots/__init__.py", "plots/branches.py", "plots/cases.py", "plots/machine.py", "plots/sweeps.py"],
+    "comparison": ["comparison.py"],
+    "linear": ["linear.py", "plots/__init__.py", "plots/branches.py", "plots/cases.py", "plots/machine.py",
+               "plots/sweeps.py"],
+    "calibration": ["calibration.py"],
+    "cli": ["cli.py", "calibration.py", "linear.py", "plots/__init__.py", "plots/branches.py", "plots/cases.py",
+            "plots/machine.py", "plots/sweeps.py", "study/branches.py", "reconstruction.py", "modal_energy.py",
+            "ensemble.py", "sensitivity.py"],
+    "modal_energy": ["modal_energy.py", "calibration.py", "linear.py", "plots/__init__.py", "plots/branches.py",
+                     "plots/cases.py", "plots/machine.py", "plots/sweeps.py"],
+    "reconstruction": ["reconstruction.py", "calibration.py", "modal_energy.py", "linear.py", "plots/__init__.py",
+                       "plots/branches.py", "plots/cases.py", "plots/machine.py", "plots/sweeps.py"],
+    "study.sfd": ["study/sfd.py"],
+    "study.branches": ["study/branches.py"],
+    "conclusions": ["conclusions/__init__.py", "conclusions/criteria.py", "conclusions/ensemble.py",
+                    "conclusions/evidence.py", "conclusions/measures.py", "conclusions/table.py",
+                    "conclusions/verdicts.py", "comparison.py"],
+    "ensemble": ["ensemble.py", "reconstruction.py", "calibration.py", "modal_energy.py", "linear.py",
+                 "plots/__init__.py", "plots/branches.py", "plots/cases.py", "plots/machine.py", "plots/sweeps.py",
+                 "sensitivity.py"],
+    "sensitivity": ["sensitivity.py"]}
 _LEAF_FILES = {str(PKG / f) for files in LEAF_MODULES.values() for f in files}
 CORE_CODE = sorted(f for f in glob.glob(str(PKG / "**" / "*.py"), recursive=True)
                    + glob.glob(str(PKG / "**" / "*.yaml"), recursive=True) if f not in _LEAF_FILES)

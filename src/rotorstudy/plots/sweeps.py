@@ -1,0 +1,181 @@
+"""Figures of gathered sweeps: bifurcation diagrams, response and waterfall against speed, parameter maps."""
+from __future__ import annotations
+
+import textwrap
+
+import numpy as np
+
+from ..io import reference_spool, unsettled
+from . import _plt
+
+
+REGIME_COLOURS = {"period-1": "k", "period-2": "tab:blue", "period-3": "tab:cyan", "period-4": "tab:green",
+                  "period-5": "tab:olive", "period-6": "tab:olive", "period-7": "tab:olive", "period-8": "tab:olive",
+                  "quasi-periodic": "tab:orange", "chaotic": "tab:red", "diverged": "m"}
+
+
+def bifurcation_figure(ds, node: int, spool: str, fig_name: str, description: str, section: str = "common"):
+    """Poincare displacement against the rotor's own speed, coloured by the measured regime.
+
+    With run-up and run-down branches, the run-down points are drawn hollow.
+    Speeds whose transient reached its cap without a verdict (``verdict``
+    unsettled) are drawn grey, with a cross along the top edge; diverged speeds
+    as crosses on the speed axis.
+    """
+    from ..analysis.regimes import REGIMES
+
+    plt = _plt()
+    var = "poincare_common" if section == "common" and "poincare_common" in ds else f"poincare_{spool}"
+    fig, ax = plt.subplots(figsize=(9.5, 5.2))
+    seen = set()
+    for b in ds["branch"].values:
+        p = ds[var].sel(branch=b, node=node, direction="y").values * 1e6  # (rpm, sample)
+        speed = ds[f"rpm_{spool}"].sel(branch=b).values
+        codes = ds["regime_code"].sel(branch=b, node=node).values if "regime_code" in ds else np.zeros(len(speed), int)
+        labels = np.array([REGIMES[int(c)] if "regime_code" in ds else "period-1" for c in codes])
+        hollow = str(b) == "down"
+        loose = unsettled(ds.sel(branch=b))
+        labels = np.where(loose & (labels != "diverged"), "unsettled", labels)  # no regime without a verdict
+        # one artist per regime and branch (one per speed made drawing and saving slow)
+        for label in [r for r in REGIMES if r in labels] + sorted(set(labels) - set(REGIMES)):
+            rows = labels == label
+            col = REGIME_COLOURS.get(label, "0.6")
+            if label == "diverged":  # no motion to draw: a cross on the axis, the legend's own marker
+                ax.plot(speed[rows], np.zeros(rows.sum()), "x", color=col, ms=6, mew=1.2, transform=ax.get_xaxis_transform(),
+                        clip_on=False, label=None if label in seen else label)
+                seen.add(label)
+                continue
+            x = np.broadcast_to(speed[rows, None], p[rows].shape)
+            ok = np.isfinite(p[rows])
+            ax.plot(x[ok], p[rows][ok], "o", ms=1.6, mfc="none" if hollow else col, mec=col, mew=0.5,
+                    label=None if label in seen else label)
+            seen.add(label)
+        if loose.any():  # and a cross in a strip along the top edge, at the same height whatever the data
+            ax.plot(speed[loose], np.full(loose.sum(), 0.985), "x", color="0.45", ms=4, mew=0.8,
+                    transform=ax.get_xaxis_transform(), label=None)
+    ax.set_xlabel(f"{spool} speed (rpm)")
+    ax.set_ylabel(f"node {node} y at the Poincare section (um)")
+    what = "common period of the spools" if var == "poincare_common" else f"revolution of {spool}"
+    branches = " (filled: run-up, hollow: run-down)" if len(ds["branch"]) > 1 else ""
+    t_f = float(ds.attrs.get("forcing_period_revolutions", float("nan")))
+    period = f"forcing period {t_f:g} {reference_spool(ds)} revolutions" if np.isfinite(t_f) else "no forcing period"
+    ax.set_title(f"{fig_name}: {spool}, node {node} ({description})\nsection once per {what}; "
+                 f"colour: regime of the motion with a verdict ({period}){branches}", fontsize=9)
+    ax.grid(alpha=0.3)
+    order = [r for r in REGIMES if r in seen] + (["unsettled"] if "unsettled" in seen else [])
+    handles, labels = ax.get_legend_handles_labels()
+    by = dict(zip(labels, handles))
+    ax.legend([by[r] for r in order if r in by], [r for r in order if r in by], fontsize=7, markerscale=3,
+              loc="best", ncol=2)
+    fig.tight_layout()
+    return fig
+
+
+def response_figure(ds, study: str, description: str):
+    """Peak-to-peak x and y of every recorded node against the reference spool's speed (one
+    panel per node; run-down dashed), unsettled speeds marked, diverged speeds as gaps."""
+    plt = _plt()
+    nodes = [int(n) for n in ds["node"].values]
+    fig, axes = plt.subplots(len(nodes), 1, figsize=(9.5, 2.6 * len(nodes) + 0.8), sharex=True, squeeze=False)
+    ref = [v for v in ds.data_vars if v.startswith("rpm_")]
+    speed = ds["rpm"].values
+    for ax, node in zip(axes[:, 0], nodes):
+        for b in ds["branch"].values:
+            style = "--" if str(b) == "down" else "-"
+            for d, col in (("x", "tab:blue"), ("y", "tab:red")):
+                pp = ds["peak_to_peak"].sel(branch=b, node=node, direction=d).values * 1e6
+                ax.plot(speed, pp, style, color=col, lw=1.0, label=f"{d}" + (" (run-down)" if style == "--" else ""))
+            loose = unsettled(ds.sel(branch=b))
+            pp = ds["peak_to_peak"].sel(branch=b, node=node, direction="y").values * 1e6
+            ax.plot(speed[loose], pp[loose], "x", color="0.4", ms=4, label="unsettled" if loose.any() else None)
+        ax.set_ylabel(f"node {node}\npeak-to-peak (um)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="upper left", ncol=4)
+    axes[-1, 0].set_xlabel(f"reference spool speed (rpm){'; ' + ', '.join(ref) + ' in the dataset' if ref else ''}")
+    fig.suptitle(f"{study}: steady response against speed ({description})", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def waterfall_figure(ds, node: int, study: str, description: str, branch: str | None = None):
+    """Spectra of node y against speed as a colour map (log amplitude), orders of the reference
+    spool on the vertical axis: the 1x, 2x, ... lines are horizontal, a component at a fixed
+    frequency (a natural frequency) falls as 1/speed."""
+    plt = _plt()
+    b = branch if branch is not None else ds["branch"].values[0]
+    amp = ds["spectrum"].sel(branch=b, node=node).values * 1e6  # (rpm, order)
+    orders = ds["order"].values
+    speed = ds["rpm"].values
+    fig, ax = plt.subplots(figsize=(9.5, 5.2))
+    finite = amp[np.isfinite(amp) & (amp > 0)]
+    top = float(finite.max()) if finite.size else 1.0
+    log_amp = np.log10(np.clip(np.nan_to_num(amp, nan=top * 1e-6), top * 1e-5, None))
+    mesh = ax.pcolormesh(speed, orders, log_amp.T, shading="nearest", cmap="magma", vmin=np.log10(top) - 4,
+                         vmax=np.log10(top))
+    fig.colorbar(mesh, ax=ax, label="log10 amplitude of y (um)")
+    ref = reference_spool(ds)
+    ax.set_xlabel(f"{ref} (reference spool) speed (rpm)")
+    ax.set_ylabel(f"frequency / {ref} speed (orders)")
+    # wrapped to the axes' width: a study's long description used to run off the figure
+    ax.set_title(textwrap.fill(f"{study}: node {node} y spectra against speed ({description}; {b} branch)", 95),
+                 fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def parameter_map_figure(datasets: list, values: list, variants: list, spec: dict):
+    """Regime of the map's node against speed (x) and the parameter (y), one panel per support variant.
+
+    Each cell is one speed of one sweep, coloured by regime; diverged speeds are
+    magenta crosses, backward whirl (``whirl_direction < -0.5``) a black ring,
+    unsettled speeds (no steady state at the transient's cap) light grey cells.
+    """
+    from ..analysis.regimes import REGIMES
+
+    plt = _plt()
+    names = list(dict.fromkeys(variants))
+    fig, axes = plt.subplots(len(names), 1, figsize=(10, 2.2 + 1.6 * len(names)), sharex=True, squeeze=False)
+    node, spool = spec["node"], spec["spool"]
+    levels = sorted(set(values))
+    seen = set()
+    for ax, name in zip(axes[:, 0], names):
+        for ds, value, variant in zip(datasets, values, variants):
+            if variant != name:
+                continue
+            sel = ds.isel(branch=0)
+            speed = sel[f"rpm_{spool}"].values
+            y = np.full(len(speed), levels.index(value), float)
+            labels = np.array([REGIMES[int(c)] for c in sel["regime_code"].sel(node=node).values])
+            loose = unsettled(sel)
+            labels = np.where(loose, "unsettled", labels)  # no steady state: no regime of it either
+            step = np.median(np.diff(speed)) if len(speed) > 1 else 1.0
+            for lab in dict.fromkeys(labels):
+                rows = labels == lab
+                if lab == "diverged":
+                    ax.plot(speed[rows], y[rows], "x", color="m", ms=7, mew=1.5, label=None if lab in seen else lab)
+                else:
+                    ax.scatter(speed[rows], y[rows], marker="s", s=(200.0 * step / (speed.max() - speed.min() + step)) ** 2 * 4,
+                               color="0.8" if lab == "unsettled" else REGIME_COLOURS.get(lab, "k"),
+                               label=None if lab in seen else lab)
+                seen.add(lab)
+            if "whirl_direction" in sel:
+                back = sel["whirl_direction"].sel(node=node).values < -0.5
+                if back.any():
+                    ax.plot(speed[back], y[back], "o", mfc="none", mec="k", ms=8, mew=1.0,
+                            label=None if "backward whirl" in seen else "backward whirl")
+                    seen.add("backward whirl")
+        ax.set_yticks(range(len(levels)), [f"{v:.3g}" for v in levels])
+        ax.set_ylim(-0.6, len(levels) - 0.4)
+        ax.set_ylabel(spec["parameter"]["label"], fontsize=8)
+        ax.set_title(f"{name} supports", fontsize=9)
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel(f"{spool} speed (rpm)")
+    handles, labels = [], []
+    for a in axes[:, 0]:
+        h, lab = a.get_legend_handles_labels()
+        handles += h
+        labels += lab
+    fig.legend(handles, labels, loc="lower center", fontsize=7, ncol=6)
+    fig.suptitle(f"{spec['description']} (node {node})", fontsize=10)
+    fig.tight_layout(rect=(0, 0.06, 1, 1))
+    return fig
