@@ -1,3 +1,4 @@
+import os
 from pathlib import Path
 
 import xarray as xr
@@ -15,8 +16,11 @@ evidence = evidence_from_results(
     sfd_tables={t: read_table_rows(path) for t, path in zip(p.tables, snakemake.input.sfd_tables)},
     critical_speeds=read_table_rows(snakemake.input.critical[0]) if snakemake.input.critical else [])
 findings = evaluate(claims, evidence)
-engine = sweeps[p.studies[0]].attrs.get("engine_file", "") if p.studies else ""
+# provenance that does not depend on the working directory: the engine file by its hash (its path in
+# the sweeps is relative to where the study ran), the claims file as the config names it
+first = sweeps[p.studies[0]].attrs if p.studies else {}
+engine = f"{os.path.basename(first.get('engine_file', ''))} (sha256 {first.get('engine_sha256', '')[:16]})"
 write_conclusions(findings, snakemake.output.table, snakemake.output.markdown, p.title,
-                  f"engine {engine}; code {code_revision()}; claims {snakemake.input.claims}")
+                  f"engine {engine}; code {code_revision()}; claims {snakemake.config['conclusions']['claims']}")
 for f in findings:
     print(f"{f.id:>16} {f.verdict:>9}  {f.measured}")
