@@ -144,6 +144,7 @@ conclusions:
 ensemble:
   members: config/ensemble.yaml
   sweep: {rpm_step: 1800.0}
+  sfd_speeds: [resonance]   # the SFD cases at the no-oil resonance only (the conclusions read it); add paper for both
 
 # Parameter maps: one sweep per value and support variant on a coarser grid, drawn as a regime map
 maps:

@@ -13,6 +13,9 @@ MEMBERS = ["default"] + [m["name"] for m in _ENSEMBLE_DOC.get("members") or []]
 MORRIS = bool(_ENSEMBLE_DOC.get("morris"))  # the members are the points of a Morris design
 ENS_STUDIES = CONCLUSION_STUDIES
 ENS_TARGETS = config.get("sfd", {"targets": {}})["targets"]
+# the SFD cases' evaluation speeds (config `ensemble.sfd_speeds`): the conclusions read Tables 6-7 at
+# the no-oil resonance, and the paper's speed doubles the SFD study's cost, most of a member's
+ENS_SFD_SPEEDS = config["ensemble"].get("sfd_speeds", ["resonance"])
 
 
 def member_engine(member):
@@ -157,11 +160,11 @@ rule ensemble_sfd_cases:
         code=code("sfd_cases"),
         resonance=f"{ENS}/{{member}}/sfd/{{target}}/resonance.nc",
     output:
-        [f"{ENS}/{{member}}/sfd/{{target}}/{speed}/{v}.nc" for speed in SFD_SPEEDS for v in sfd_variant_names()],
+        [f"{ENS}/{{member}}/sfd/{{target}}/{speed}/{v}.nc" for speed in ENS_SFD_SPEEDS for v in sfd_variant_names()],
     params:
         cases=lambda wc: {v: member_case(sfd_case_dict(config, HERE, v), wc.member) for v in sfd_variant_names()},
         target=lambda wc: ENS_TARGETS[wc.target],
-        speeds=SFD_SPEEDS,
+        speeds=ENS_SFD_SPEEDS,
         speed_ratio=config["defaults"].get("speed_ratio"),
     log:
         f"{ENS}/logs/{{member}}/sfd_cases/{{target}}.log",
@@ -173,7 +176,8 @@ rule ensemble_sfd_cases:
 
 rule ensemble_sfd_table:
     input:
-        runs=lambda wc: [f"{ENS}/{wc.member}/sfd/{wc.target}/{sp}/{v}.nc" for sp in SFD_SPEEDS for v in sfd_variant_names()],
+        runs=lambda wc: [f"{ENS}/{wc.member}/sfd/{wc.target}/{sp}/{v}.nc" for sp in ENS_SFD_SPEEDS
+                         for v in sfd_variant_names()],
         resonance=f"{ENS}/{{member}}/sfd/{{target}}/resonance.nc",
         paper=str(HERE / "config" / "paper_tables.yaml"),
         engine=lambda wc: member_engine(wc.member),
@@ -185,7 +189,7 @@ rule ensemble_sfd_table:
         sfd=config["sfd"],
         target=lambda wc: wc.target,
         node=lambda wc: ENS_TARGETS[wc.target]["node"],
-        speeds=SFD_SPEEDS,
+        speeds=ENS_SFD_SPEEDS,
         variants=sfd_variant_names(),
         target_spec=lambda wc: ENS_TARGETS[wc.target],
         speed_ratio=config["defaults"].get("speed_ratio"),

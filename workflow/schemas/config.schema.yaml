@@ -191,6 +191,13 @@ properties:
     required: [members, sweep]
     properties:
       members: {type: string}
+      sfd_speeds:
+        description: the SFD cases' evaluation speeds per member (default [resonance]; the conclusions read that one)
+        type: array
+        items: {enum: [resonance, paper]}
+        minItems: 1
+        uniqueItems: true
+        contains: {const: resonance}
       results: {type: string, pattern: "^[A-Za-z0-9_][A-Za-z0-9_.-]*(/[A-Za-z0-9_][A-Za-z0-9_.-]*)*$"}
       sweep:
         type: object

@@ -121,7 +121,8 @@ def write_ensemble_tables(conclusions: list, quantities: list, csv_conclusions, 
               "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for q in quantities:
         cells = [_fmt(q[k]) for k in ("paper", "default", "min", "median", "max")]
-        lines.append(f"| {q['quantity']} | {q['unit']} | " + " | ".join(cells) + f" | {'yes' if q['paper_within_spread'] else 'no'} |")
+        within = "-" if not np.isfinite(float(q["paper"])) else ("yes" if q["paper_within_spread"] else "no")
+        lines.append(f"| {q['quantity']} | {q['unit']} | " + " | ".join(cells) + f" | {within} |")
     write_text(md_path, "\n".join(lines) + "\n")
 
 
