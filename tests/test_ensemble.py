@@ -210,3 +210,31 @@ def test_morris_points_are_refit_to_table3_and_screened_in_closed_form(tmp_path)
     rows = {r["factor"]: r for r in sensitivity_rows(fx, points, numbers, opts)}
     assert rows["rings"]["mu_star"] == pytest.approx(5.0 * np.log(1.2 / 0.9), rel=1e-6)
     assert rows["rayleigh"]["mu_star"] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_member_m5s_10um_rub_case_starts_and_its_rub_reference_is_the_equilibrium_without_rubs(tmp_path):
+    """Member m5 of config/ensemble.yaml with the 10 um rub study's case at its first speed: the
+    rub's reference position is the gravity equilibrium of the engine with the rubs left out of
+    the balance (before, a rub of k_c 1e-30 N/m kept its Newton floor and the solve ended in NaN,
+    'static equilibrium under gravity did not converge'), equal to the equilibrium of the same
+    case with the rub disabled."""
+    from rotorstudy.forces.kinds import rub
+    from rotorstudy.solver import build_system, case_from_dict
+    from rotorstudy.solver.system import RUB, static_equilibrium
+    from rotorstudy.study.config import all_studies, case_dict
+
+    engine = write_member_engine(EnsembleFile.from_file(ROOT / "config" / "ensemble.yaml", root=ROOT), "m5",
+                                 tmp_path / "m5.yaml")
+    cfg = load_yaml((ROOT / "config" / "config.yaml").read_bytes())
+    case = dict(case_dict(cfg, all_studies(cfg)["nlrub_r15_c10um"], ROOT), engine=str(engine))
+    case.pop("reduction", None)  # the full model: q holds the nodes' displacements
+    system = build_system(case_from_dict(case, "m5"), 6300.0)
+    l = int(np.nonzero(system.links.kinds == RUB)[0][0])
+    ref = system.links.params[l, rub.X0:rub.Y0 + 1]
+    no_rub = build_system(case_from_dict(dict(case, rub={"enabled": False}), "m5"), 6300.0)
+    q = static_equilibrium(no_rub)
+    disk, casing = 5, 31
+    dofs = no_rub.assembly.dofs
+    rel = np.array([q[dofs.index(disk, d)] - q[dofs.index(casing, d)] for d in ("x", "y")])
+    np.testing.assert_allclose(ref, rel, rtol=0, atol=1e-12)
+    assert abs(ref[1]) > 1e-6  # the rotor sags under gravity: a reference of its own, not zero

@@ -444,20 +444,18 @@ def centre_rubs_on_static_position(system: System) -> None:
     if len(rubs) == 0:
         return
     params = system.links.params
-    saved = params[rubs, rub.K_C].copy()
-    params[rubs, rub.K_C] = 1e-30  # k_c ~ 0: rub inactive for the reference position
     params[rubs, rub.X0:rub.Y0 + 1] = 0.0
-    try:
-        q = static_equilibrium(system)
-    finally:
-        params[rubs, rub.K_C] = saved
+    q = static_equilibrium(system, without=tuple(int(l) for l in rubs))
     r = system.B.T @ q
     for l in rubs:
         params[l, rub.X0:rub.Y0 + 1] = r[2 * l:2 * l + 2]
 
 
-def static_equilibrium(system: System, tol: float = 1e-13, max_iter: int = 300) -> np.ndarray:
+def static_equilibrium(system: System, tol: float = 1e-13, max_iter: int = 300, without: tuple = ()) -> np.ndarray:
     """Nonlinear static equilibrium under gravity: ``K q = f_g + B g(B^T q, 0, 0)``.
+
+    ``without``: indices of links left out of the balance altogether (their force and tangent,
+    and the floor below), as the rubs are for their own reference position.
 
     A Newton iteration whose Jacobian adds a floor stiffness on the bearing
     coordinates, so that a rotor that starts inside its bearing clearance
@@ -476,9 +474,16 @@ def static_equilibrium(system: System, tol: float = 1e-13, max_iter: int = 300) 
     floor = np.array([kinds_registry.by_code(k).STATIC_FLOOR for k in system.links.kinds])
     zero_v = np.zeros(n)
     angles = np.zeros(len(system.omegas))
+    active = np.ones(system.links.n, bool)
+    active[list(without)] = False
+    floor = np.where(active, floor, 0.0)
+    keep = np.repeat(active, 2)
 
     def residual(q):
         g, kmat, _, _ = system.link_state(q, zero_v, angles)
+        if not active.all():  # the left-out links' force and tangent are not part of the balance
+            g = np.where(keep, g, 0.0)
+            kmat = np.where(active[:, None, None], kmat, 0.0)
         return f + B @ g - K @ q, kmat
 
     # converged: the force balance holds to a part in 1e9 of the largest load, or a full
