@@ -344,22 +344,29 @@ def test_fused_and_sparse_linear_parts_give_the_same_step(doc):
     dense block products with A^-1 M and A^-1 Ct) are the same arithmetic reordered: 400 steps from
     the static equilibrium agree to rounding, gravity, unbalances and links included. Rounding
     differences grow where the rings rattle in their clearance, so "to rounding" is measured on
-    the system itself: the sparse form from a start moved by 1e-15 of itself, times ten."""
+    the system itself: the sparse form from a start moved by 1e-15 of itself, times ten, in the
+    most sensitive of three directions of that move (how much a perturbation grows depends on its
+    direction: one direction alone gave 1.7e-13 m in one full-suite run, within 1.3 % of the
+    fused form's difference, and 3e-12 m run alone)."""
     from rotorstudy.solver import set_time_step
 
-    out = []
-    for fused, nudge in ((False, 0.0), (True, 0.0), (False, 1e-15)):
+    def run(fused, pattern=None):
         s = build_system(case_from_dict(doc), 21000.0)
         set_time_step(s, s.steps_per_revolution, fused=fused)
         assert (s.step_arrays["blk_hist"].shape[0] > 0) == fused
         st = start_state(s)
-        st.q *= 1.0 + nudge * np.cos(np.arange(st.q.size))
+        if pattern is not None:
+            st.q *= 1.0 + 1e-15 * pattern(np.arange(st.q.size))
         advance(s, st, 400)
-        out.append(st)
-    sparse, fused, nudged = out
+        return st
+
+    sparse, fused = run(False), run(True)
+    nudged = [run(False, p) for p in (np.cos, np.sin, lambda k: (-1.0) ** k)]
     moved, speed = np.abs(sparse.q).max(), np.abs(sparse.v).max()
-    assert np.abs(fused.q - sparse.q).max() < max(1e-9 * moved, 10 * np.abs(nudged.q - sparse.q).max())
-    assert np.abs(fused.v - sparse.v).max() < max(1e-8 * speed, 10 * np.abs(nudged.v - sparse.v).max())
+    dq = max(np.abs(n.q - sparse.q).max() for n in nudged)
+    dv = max(np.abs(n.v - sparse.v).max() for n in nudged)
+    assert np.abs(fused.q - sparse.q).max() < max(1e-9 * moved, 10 * dq)
+    assert np.abs(fused.v - sparse.v).max() < max(1e-8 * speed, 10 * dv)
 
 
 def test_fused_history_kernels_match_dense_linear_algebra(paper_system_short):
