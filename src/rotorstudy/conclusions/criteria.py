@@ -58,37 +58,35 @@ def _difference(ev, s, label, role_a, role_b, measure, margin=None) -> Part:
            "where a VC line occurs than where none does")
 def vc_low_speed(ev: Evidence, s: Settings) -> list:
     low = s.low_speed_rpm
-    bearing_roles = [r for r in ("norub_stiff_small", "norub_stiff_large", "norub_soft_small", "nlrub_r15_small",
-                                 "nlrub_r10_small", "nlrub_r15_large", "nlrub_r10_large") if r in ev.studies]
-    parts = []
-    if not bearing_roles:
-        parts.append(Part("(a) no study with rolling bearings in this config", None))
-    else:
-        sts = [ev.studies[r] for r in bearing_roles]
-        vc = np.concatenate([st.vc_significant(s.vc_ratio) for st in sts])
-        rpm = np.concatenate([st.rpm for st in sts])
-        stable = np.concatenate([st.all_periodic() for st in sts])
-        lo_m, hi_m = rpm < low, rpm >= low
-        if lo_m.sum() < s.min_speeds or hi_m.sum() < s.min_speeds:
-            parts.append(Part(f"(a) {int(lo_m.sum())} speeds below and {int(hi_m.sum())} above {low:.0f} rpm", None))
-        else:
-            parts.append(comparison_part("(a) VC share", float(vc[lo_m].mean()), float(vc[hi_m].mean()),
-                                         s.share_margin, "below", "above", []))
-        with_vc, without = lo_m & vc, lo_m & ~vc
-        if with_vc.sum() < s.min_speeds or without.sum() < s.min_speeds:
-            parts.append(Part(f"(d) below {low:.0f} rpm, {int(with_vc.sum())} speeds with a VC line and "
-                              f"{int(without.sum())} without", None))
-        else:
-            parts.append(comparison_part("(d) stability below", float(stable[without].mean()),
-                                         float(stable[with_vc].mean()), s.share_margin, "without VC", "with VC", []))
 
     def low_vc(st):
         return vc_share(st, s, hi=low)
 
-    parts.insert(1, _difference(ev, s, "(b) VC share, no rub", "norub_stiff_large", "norub_stiff_small", low_vc))
-    parts.insert(2, _difference(ev, s, "(b) VC share, rub", "nlrub_r15_large", "nlrub_r15_small", low_vc))
-    parts.insert(3, _difference(ev, s, "(c) VC share", "nlrub_r15_small", "norub_soft_small", low_vc))
-    return parts
+    comparisons = [_difference(ev, s, "(b) VC share, no rub", "norub_stiff_large", "norub_stiff_small", low_vc),
+                   _difference(ev, s, "(b) VC share, rub", "nlrub_r15_large", "nlrub_r15_small", low_vc),
+                   _difference(ev, s, "(c) VC share", "nlrub_r15_small", "norub_soft_small", low_vc)]
+    bearing_roles = [r for r in ("norub_stiff_small", "norub_stiff_large", "norub_soft_small", "nlrub_r15_small",
+                                 "nlrub_r10_small", "nlrub_r15_large", "nlrub_r10_large") if r in ev.studies]
+    if not bearing_roles:
+        return [Part("(a) no study with rolling bearings in this config", None)] + comparisons
+    sts = [ev.studies[r] for r in bearing_roles]
+    vc = np.concatenate([st.vc_significant(s.vc_ratio) for st in sts])
+    rpm = np.concatenate([st.rpm for st in sts])
+    stable = np.concatenate([st.all_periodic() for st in sts])
+    lo_m, hi_m = rpm < low, rpm >= low
+    if lo_m.sum() < s.min_speeds or hi_m.sum() < s.min_speeds:
+        first = Part(f"(a) {int(lo_m.sum())} speeds below and {int(hi_m.sum())} above {low:.0f} rpm", None)
+    else:
+        first = comparison_part("(a) VC share", float(vc[lo_m].mean()), float(vc[hi_m].mean()), s.share_margin,
+                                "below", "above", [])
+    with_vc, without = lo_m & vc, lo_m & ~vc
+    if with_vc.sum() < s.min_speeds or without.sum() < s.min_speeds:
+        last = Part(f"(d) below {low:.0f} rpm, {int(with_vc.sum())} speeds with a VC line and "
+                    f"{int(without.sum())} without", None)
+    else:
+        last = comparison_part("(d) stability below", float(stable[without].mean()), float(stable[with_vc].mean()),
+                               s.share_margin, "without VC", "with VC", [])
+    return [first] + comparisons + [last]
 
 
 @criterion("no_rub_stability",

@@ -2,11 +2,11 @@
 conclusions table written (``conclusions.csv`` and ``conclusions.md``)."""
 from __future__ import annotations
 
-import csv
 import json
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..io import read_csv as read_table_rows  # noqa: F401 (the tables' reader, exported)
 from ..io import write_csv, write_text
 from ..yamlio import load_yaml
 from .criteria import CRITERIA
@@ -115,12 +115,6 @@ def evidence_from_results(sweeps: dict, roles: dict, figures: dict, paper_regime
     figs = {fig: FigureSpec(role_of.get(f["study"], f["study"]), int(f["node"]), str(f["spool"]))
             for fig, f in figures.items()}
     return Evidence(studies, figs, dict(sfd_tables or {}), list(critical_speeds or []), agreement)
-
-
-def read_table_rows(path) -> list:
-    """The rows of a project CSV table (``#`` comment lines skipped), values as strings."""
-    with open(path, newline="") as f:
-        return list(csv.DictReader(line for line in f if not line.startswith("#")))
 
 
 def write_conclusions(findings: list, csv_path, md_path, title: str, provenance: str) -> None:
