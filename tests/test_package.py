@@ -167,3 +167,92 @@ def test_the_light_jobs_modules_import_no_numba():
             "print(sorted(m for m in sys.modules if m == 'numba' or m.startswith('numba.')))\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]", out.stdout
+
+
+def _module_graph():
+    """Every module of the package (dotted, under ``rotorstudy``; a package by its name) and the
+    package modules it imports anywhere in its file, inside functions too (what an import at
+    call time hides from Python's own cycle errors). A package's ``__init__`` counts as a module
+    only where it is imported by name; its own imports of the lazy-names helper are left out."""
+    from pathlib import Path
+
+    import rotorstudy
+
+    pkg = Path(rotorstudy.__file__).parent
+    names = {}
+    for path in pkg.rglob("*.py"):
+        rel = path.relative_to(pkg).with_suffix("")
+        parts = list(rel.parts[:-1]) if rel.name == "__init__" else list(rel.parts)
+        names[".".join(parts)] = path
+    graph = {}
+    for mod, path in names.items():
+        graph[mod] = {m for m in _rotorstudy_imports(path, pkg) if m in names and m != mod and m != ""}
+    return graph
+
+
+def test_the_package_has_no_import_cycle():
+    """No module imports, at load or at call time, a module that imports it back (through any
+    chain): the layers of ARCHITECTURE.md flow one way. Strongly connected components by Tarjan."""
+    graph = _module_graph()
+    index, low, stack, on, cycles = {}, {}, [], set(), []
+
+    def visit(v):
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in graph[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                cycles.append(sorted(comp))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    assert not cycles, f"import cycles: {cycles}"
+
+
+def test_the_cycle_finder_sees_a_cycle_made_inside_a_function(tmp_path, monkeypatch):
+    """The test above can fail: two modules that import each other, one of them at call time."""
+    import rotorstudy
+
+    pkg = tmp_path / "rotorstudy"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text("")
+    (pkg / "a.py").write_text("from .b import g\n")
+    (pkg / "b.py").write_text("def g():\n    from .a import g\n    return g\n")
+    monkeypatch.setattr(rotorstudy, "__file__", str(pkg / "__init__.py"))
+    graph = _module_graph()
+    assert graph["a"] == {"b"} and graph["b"] == {"a"}
+
+
+def test_no_function_over_120_lines_and_no_module_over_600():
+    """The size rules of the style guide, over every file of the package (decorators counted)."""
+    import ast
+    from pathlib import Path
+
+    import rotorstudy
+
+    pkg = Path(rotorstudy.__file__).parent
+    long = []
+    for path in pkg.rglob("*.py"):
+        text = path.read_text()
+        if len(text.splitlines()) > 600:
+            long.append(f"{path.relative_to(pkg)}: {len(text.splitlines())} lines")
+        for node in ast.walk(ast.parse(text)):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                first = min([node.lineno] + [d.lineno for d in node.decorator_list])
+                if node.end_lineno - first + 1 > 120:
+                    long.append(f"{path.relative_to(pkg)}:{node.name}: {node.end_lineno - first + 1} lines")
+    assert not long, long

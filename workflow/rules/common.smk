@@ -30,25 +30,26 @@ except ConfigError as exc:  # a bad config is the user's to fix: the message, no
 # tests/test_package.py) only for the rules whose scripts import it: an edit of plots/ redraws the
 # figures and recomputes nothing.
 PKG = HERE / "src" / "rotorstudy"
-LEAF_MODULES = {"plots": ["plots/__init__.py", "plots/branches.py", "plots/cases.py", "plots/machine.py", "plots/sweeps.py"],
+LEAF_MODULES = {"plots": ["plots/__init__.py", "plots/branches.py", "plots/cases.py", "plots/machine.py", "plots/output.py", "plots/sweeps.py"],
     "comparison": ["comparison.py"],
-    "linear": ["linear.py", "plots/__init__.py", "plots/branches.py", "plots/cases.py", "plots/machine.py",
+    "linear": ["linear.py", "plots/__init__.py", "plots/branches.py", "plots/cases.py", "plots/machine.py", "plots/output.py",
                "plots/sweeps.py"],
     "calibration": ["calibration.py"],
     "cli": ["cli.py", "calibration.py", "linear.py", "plots/__init__.py", "plots/branches.py", "plots/cases.py",
-            "plots/machine.py", "plots/sweeps.py", "study/branches.py", "reconstruction.py", "modal_energy.py",
+            "plots/machine.py", "plots/output.py", "plots/sweeps.py", "study/branches.py", "reconstruction.py", "modal_energy.py",
             "ensemble.py", "sensitivity.py"],
     "modal_energy": ["modal_energy.py", "calibration.py", "linear.py", "plots/__init__.py", "plots/branches.py",
-                     "plots/cases.py", "plots/machine.py", "plots/sweeps.py"],
+                     "plots/cases.py", "plots/machine.py", "plots/output.py", "plots/sweeps.py"],
     "reconstruction": ["reconstruction.py", "calibration.py", "modal_energy.py", "linear.py", "plots/__init__.py",
-                       "plots/branches.py", "plots/cases.py", "plots/machine.py", "plots/sweeps.py"],
+                       "plots/branches.py", "plots/cases.py", "plots/machine.py", "plots/output.py", "plots/sweeps.py"],
     "study.sfd": ["study/sfd.py"],
     "study.branches": ["study/branches.py"],
+    "study.convergence": ["study/convergence.py"],
     "conclusions": ["conclusions/__init__.py", "conclusions/criteria.py", "conclusions/ensemble.py",
                     "conclusions/evidence.py", "conclusions/measures.py", "conclusions/table.py",
                     "conclusions/verdicts.py", "comparison.py"],
     "ensemble": ["ensemble.py", "reconstruction.py", "calibration.py", "modal_energy.py", "linear.py",
-                 "plots/__init__.py", "plots/branches.py", "plots/cases.py", "plots/machine.py", "plots/sweeps.py",
+                 "plots/__init__.py", "plots/branches.py", "plots/cases.py", "plots/machine.py", "plots/output.py", "plots/sweeps.py",
                  "sensitivity.py"],
     "sensitivity": ["sensitivity.py"]}
 _LEAF_FILES = {str(PKG / f) for files in LEAF_MODULES.values() for f in files}

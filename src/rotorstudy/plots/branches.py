@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import _plt
+from .output import _plt
 from .sweeps import bifurcation_figure
 
 

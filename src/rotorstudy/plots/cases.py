@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..io import reference_spool
-from . import _plt
+from .output import _plt
 
 
 def operating_point_figure(ds, node: int, direction: str = "y"):

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _plt
+from .output import _plt
 
 
 def _outer_radius(engine, node: int) -> float:

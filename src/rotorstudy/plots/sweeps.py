@@ -5,8 +5,9 @@ import textwrap
 
 import numpy as np
 
+from ..analysis.regimes import VERDICT_WORDS, VERDICTS
 from ..io import reference_spool, unsettled
-from . import _plt
+from .output import _plt
 
 
 REGIME_COLOURS = {"period-1": "k", "period-2": "tab:blue", "period-3": "tab:cyan", "period-4": "tab:green",
@@ -14,13 +15,34 @@ REGIME_COLOURS = {"period-1": "k", "period-2": "tab:blue", "period-3": "tab:cyan
                   "quasi-periodic": "tab:orange", "chaotic": "tab:red", "diverged": "m"}
 
 
-def bifurcation_figure(ds, node: int, spool: str, fig_name: str, description: str, section: str = "common"):
+#: the legend's words for the marks along the top edge of a bifurcation diagram
+UNSETTLED_MARK = "unsettled: no verdict at the transient's cap (top edge)"
+PERIODIC_AT_NODES_MARK = VERDICT_WORDS["periodic_at_nodes"] + " (below the top edge)"
+
+
+def verdict_is(ds, verdict: str) -> np.ndarray:
+    """Where a sweep's (one branch's) verdict is ``verdict`` (none in a dataset without verdicts)."""
+    if "verdict" not in ds:
+        return np.zeros(ds.sizes["rpm"], bool)
+    return ds["verdict"].values == VERDICTS.index(verdict)
+
+
+#: the legend's words for the speeds a step-convergence run marks
+STEP_CHANGE_MARK = "class or verdict changes at 4x the steps (step_convergence.csv)"
+
+
+def bifurcation_figure(ds, node: int, spool: str, fig_name: str, description: str, section: str = "common",
+                       marked=None, mark_label: str = STEP_CHANGE_MARK):
     """Poincare displacement against the rotor's own speed, coloured by the measured regime.
 
     With run-up and run-down branches, the run-down points are drawn hollow.
     Speeds whose transient reached its cap without a verdict (``verdict``
-    unsettled) are drawn grey, with a cross along the top edge; diverged speeds
-    as crosses on the speed axis.
+    unsettled) are drawn grey, with a cross along the top edge; speeds periodic at
+    the recorded nodes but irregular in the full state (``periodic_at_nodes``) keep
+    their nodes' colour with a diamond just below it; diverged speeds as crosses on
+    the speed axis. ``marked``: reference-spool speeds (rpm) drawn as red rings along the
+    bottom edge with ``mark_label`` (the speeds whose class or verdict changes with the step).
+    Every mark is in the legend.
     """
     from ..analysis.regimes import REGIMES
 
@@ -52,7 +74,20 @@ def bifurcation_figure(ds, node: int, spool: str, fig_name: str, description: st
             seen.add(label)
         if loose.any():  # and a cross in a strip along the top edge, at the same height whatever the data
             ax.plot(speed[loose], np.full(loose.sum(), 0.985), "x", color="0.45", ms=4, mew=0.8,
-                    transform=ax.get_xaxis_transform(), label=None)
+                    transform=ax.get_xaxis_transform(), label=None if UNSETTLED_MARK in seen else UNSETTLED_MARK)
+            seen.add(UNSETTLED_MARK)
+        near = verdict_is(ds.sel(branch=b), "periodic_at_nodes")
+        if near.any():  # periodic at the recorded nodes, irregular in the full state: a strip below the top edge
+            ax.plot(speed[near], np.full(near.sum(), 0.955), "d", color="tab:purple", ms=3, mew=0.6,
+                    mfc="none" if hollow else "tab:purple", transform=ax.get_xaxis_transform(),
+                    label=None if PERIODIC_AT_NODES_MARK in seen else PERIODIC_AT_NODES_MARK)
+            seen.add(PERIODIC_AT_NODES_MARK)
+    if marked is not None and len(marked):
+        first = ds.isel(branch=0)
+        ratio = float(np.nanmedian(first[f"rpm_{spool}"].values / first["rpm"].values))
+        ax.plot(np.asarray(marked, float) * ratio, np.full(len(marked), 0.03), "o", mfc="none", mec="tab:red", ms=6,
+                mew=1.0, transform=ax.get_xaxis_transform(), clip_on=False, label=mark_label)
+        seen.add(mark_label)
     ax.set_xlabel(f"{spool} speed (rpm)")
     ax.set_ylabel(f"node {node} y at the Poincare section (um)")
     what = "common period of the spools" if var == "poincare_common" else f"revolution of {spool}"
@@ -62,7 +97,8 @@ def bifurcation_figure(ds, node: int, spool: str, fig_name: str, description: st
     ax.set_title(f"{fig_name}: {spool}, node {node} ({description})\nsection once per {what}; "
                  f"colour: regime of the motion with a verdict ({period}){branches}", fontsize=9)
     ax.grid(alpha=0.3)
-    order = [r for r in REGIMES if r in seen] + (["unsettled"] if "unsettled" in seen else [])
+    order = [r for r in REGIMES if r in seen] + [m for m in ("unsettled", UNSETTLED_MARK, PERIODIC_AT_NODES_MARK,
+                                                             mark_label) if m in seen]
     handles, labels = ax.get_legend_handles_labels()
     by = dict(zip(labels, handles))
     ax.legend([by[r] for r in order if r in by], [r for r in order if r in by], fontsize=7, markerscale=3,
