@@ -28,7 +28,7 @@ def one(study, rpm, steps):
     from rotorstudy.analysis.signals import off_harmonic_line
     from rotorstudy.solver import build_system, case_from_dict, run_operating_point
     from rotorstudy.solver.lyapunov import largest_lyapunov_exponent
-    from rotorstudy.solver.simulate import advance
+    from rotorstudy.solver.stepping import advance
     from rotorstudy.study.config import all_studies, case_dict
     from rotorstudy.yamlio import load_yaml
 

@@ -28,7 +28,7 @@ sys.path.insert(0, str(ROOT / "src"))
 from rotorstudy import __version__  # noqa: E402
 from rotorstudy.forces.links import link_forces, link_forces_at, link_phases  # noqa: E402
 from rotorstudy.solver import advance, build_system, case_from_dict, set_time_step, start_state  # noqa: E402
-from rotorstudy.solver.simulate import State  # noqa: E402
+from rotorstudy.solver.state import State  # noqa: E402
 
 ENGINE = str(ROOT / "config" / "engine.yaml")
 GROUP2 = {f"cage{i}": {"kx": k, "ky": k} for i, k in zip(range(1, 7), [5e7, 1.5e7, 1.5e7, 1e7, 5e7, 1.5e7])}
@@ -369,7 +369,7 @@ def main():
     res["sweep_chunk"] = dict(speeds=len(rpms), rpm_range=[rpms[0], rpms[-1]], wall_s=wall, steps=chunk_steps,
                               us_per_step_all_in=1e6 * wall / chunk_steps,
                               note="nonlinear supports Group2 + rub, each speed integrated until settled "
-                                   "(rotorstudy.solver.simulate), then 3 forcing periods recorded")
+                                   "(rotorstudy.solver.steady_state), then 3 forcing periods recorded")
     wall_r, _, steps_r = chunk_cost(reduction=REDUCTION)
     res["sweep_chunk_reduced"] = dict(res["sweep_chunk"], wall_s=wall_r, steps=steps_r,
                                       us_per_step_all_in=1e6 * wall_r / steps_r, reduction=REDUCTION)

@@ -39,11 +39,11 @@ def _timed(fn, *args, repeat=5):
 def phases(reduced: bool, rpm: float, calls: int) -> dict:
     from rotorstudy.forces.links import link_forces, link_phases
     from rotorstudy.solver import build_system, case_from_dict
-    from rotorstudy.solver.generalized_alpha import scheme
     from rotorstudy.solver.linear_step import (_add_harmonic_response, _add_harmonic_loads, _block_solve,
                                                _fused_history, _history_product, link_predictors, update_state)
     from rotorstudy.solver.link_solve import _affine_product, _lu_solve, _newton_matrix, _residual_sum
-    from rotorstudy.solver.simulate import _run_inputs, advance, start_state
+    from rotorstudy.solver.state import start_state
+    from rotorstudy.solver.stepping import advance, run_inputs
 
     sys.path.insert(0, str(ROOT / "benchmarks"))
     from run import BASE  # the benchmark's case (nonlinear supports, Group 1)
@@ -147,7 +147,7 @@ def phases(reduced: bool, rpm: float, calls: int) -> dict:
         rows["history product (sparse, two columns)"] = (_timed(loop_history, calls, sa["h_ptr"], sa["h_idx"], sa["h_val"], uw,
                                                                 out.copy(), sa["f_const"], out), 1.0)
         rows["A^-1 rhs by blocks"] = (_timed(loop_block, calls, sa["blk_start"], sa["blk_inv"], out.copy() + 1e-6, out), 1.0)
-    linear, loads, links = _run_inputs(s, st.angles)
+    linear, loads, links = run_inputs(s, st.angles)
     if fused:
         rows["unbalance response (two instants)"] = (
             _timed(loop_harmonic_fused, calls, out, loads.exc_dofs, loads.exc_cols, loads.exc_amp, loads.exc_omega,
@@ -167,7 +167,7 @@ def phases(reduced: bool, rpm: float, calls: int) -> dict:
                                                      per_step["newton_updates"])
     rows["Newton matrix and its LU"] = (_timed(loop_newton_matrix, calls, sa["S"], km, dm, 1e3, jac.copy(), piv, work),
                                         per_step["factorizations"])
-    sc = scheme(s.dt, float(sa["rho_inf"]))
+    sc = sa["scheme"]
     qq, vv, aa = (np.ascontiguousarray(x[sa["perm"]]) for x in (st.q, st.v, st.a))
     rows["update: P g and the Newmark relations"] = (_timed(loop_update, calls, qq, vv, aa, sc, fused, links, g,
                                                             np.zeros(m2), out.copy(), qq.copy(), vv.copy(),

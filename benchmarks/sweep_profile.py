@@ -59,7 +59,7 @@ def profile_chunk(study: str, chunk: int, first: int, stop: int) -> dict:
     wall = time.perf_counter() - t0
     stats = pstats.Stats(prof)
     parts = {label: _times(stats, suffix, name, which) for label, suffix, name, which in PARTS}
-    loop = _times(stats, "solver/simulate.py", "run_operating_point", "cumtime") - parts["step kernel"]
+    loop = _times(stats, "solver/operating_point.py", "run_operating_point", "cumtime") - parts["step kernel"]
     parts = {"step kernel": parts["step kernel"], "steady-state test loop": loop,
              **{k: v for k, v in parts.items() if k != "step kernel"}}
     parts["the rest (case, engine, dataset)"] = wall - sum(parts.values())

@@ -4,7 +4,7 @@
 
 Reads the gathered sweeps (``<results>/sweeps/*.nc``) and prints, per verdict and per study, the
 time steps integrated against ``least_steps``: the fewest steps after which the test's rules can
-give each speed its verdict (``rotorstudy.solver.simulate._Plan.least_steps``: the record and the
+give each speed its verdict (``rotorstudy.solver.steady_state._Plan.least_steps``: the record and the
 lag filled and two tests passed for a settled speed; the look-back of two horizons for a
 steady_irregular one; the chaos test and its record; the cap). That is the work of the same study
 if every motion were at its steady state from its speed's first step: no faster step, shorter

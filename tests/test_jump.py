@@ -171,17 +171,20 @@ def test_the_closed_form_has_a_band_of_three_orbits():
 
 
 @pytest.mark.parametrize("direction", ["up", "down"])
-def test_every_settled_speed_is_on_the_branch_its_sweep_follows(sweeps, direction):
-    """Each speed called settled lies on the stable closed-form orbit its sweep direction follows,
-    within three times the step-refinement change (256 -> 512 steps per revolution) plus what the
-    settled test leaves of a transient (1.6 x settle_tolerance of the peak-to-peak); and a settled
-    speed is classified periodic (the verdict and the classifier agree)."""
+def test_every_speed_is_settled_on_the_branch_its_sweep_follows(sweeps, direction):
+    """The verdict right both ways: every speed of both sweeps is called settled (before, the
+    centred linearisation's decay time of the film, 14 times the orbit's own above 12000 rpm,
+    left periodic orbits unsettled or irregular), and each lies on the stable closed-form orbit
+    its sweep direction follows, within three times the step-refinement change (256 -> 512 steps
+    per revolution) plus what the settled test leaves of a transient (1.6 x settle_tolerance of
+    the peak-to-peak); a settled speed is classified periodic (the verdict and the classifier
+    agree)."""
     ds, fine = sweeps[direction, 256], sweeps[direction, 512]
     grid = ds["rpm"].values
     expected = followed_branch(grid)
     a, a_fine = _radius(ds), _radius(fine)
     settled = ds["verdict"].values == VERDICTS.index("settled")
-    assert settled.sum() >= len(grid) - 2  # the cap is long enough here: a verdict is not dodged
+    assert settled.all(), list(zip(grid[~settled], ds["verdict"].values[~settled]))
     bound = 3 * np.abs(a - a_fine) + 1.6 * TOL * 2 * a
     wrong = settled & ~(np.abs(a - expected) <= bound)
     assert not wrong.any(), list(zip(grid[wrong], a[wrong], expected[wrong]))
@@ -276,3 +279,27 @@ def test_run_ups_that_begin_alike_run_their_common_speeds_once_and_reach_what_ea
     one = sfd_case(case, 9000.0, ramps["high"], "jump/sfd")
     assert np.array_equal(ds["high"]["peak_to_peak"].values, one["peak_to_peak"].values)
     assert np.array_equal(ds["high"]["static_peak_to_peak"].values, one["static_peak_to_peak"].values)
+
+
+def test_the_sfd_limit_stops_the_run_at_the_step_that_reaches_it(rig):
+    """The run-up from rest at 8400 rpm passes an eccentricity ratio of 0.3 (its orbit: 0.9 on the
+    upper branch): with ``sfd_eps_limit`` 0.3 one call of 3000 steps stops at the step whose link
+    solve reaches it, the same time the run stepped one step a call stops at (before, the call's
+    end was reported, not the crossing)."""
+    import re
+
+    from rotorstudy.solver import SimulationError, advance, build_system, case_from_dict, start_state
+
+    doc = _case(rig)
+    doc["integration"] = dict(doc["integration"], sfd_eps_limit=0.3)
+    s = build_system(case_from_dict(doc), 8400.0)
+
+    def failure_time(slice_steps):
+        st = start_state(s)
+        with pytest.raises(SimulationError, match="damper clearance") as err:
+            for _ in range(3000 // slice_steps):
+                advance(s, st, slice_steps)
+        return float(re.search(r"diverged at t = ([0-9.eE+-]+) s", str(err.value)).group(1))
+
+    whole, stepped = failure_time(3000), failure_time(1)
+    assert whole == stepped and whole < 3000 * s.dt * 0.99

@@ -527,7 +527,8 @@ def test_on_the_nonlinear_supports_the_orbit_needs_the_step_that_resolves_the_ri
 
 def test_the_orbit_state_table_says_what_the_whole_state_is():
     """Per speed of a branch: a converged orbit is periodic; a speed the problem called chaotic
-    is 'periodic at the observed nodes, chaotic in the full state' where the sweep labels every
+    is the sweep's periodic_at_nodes in its words ('periodic at the recorded nodes, irregular in the
+    full state', chaotic) where the sweep labels every
     node period-n there, and chaotic where it does not; a failed solve with an exponent not
     positive is unknown. The sweep's labels are read at the branch's speeds, its first branch."""
     import xarray as xr
@@ -552,7 +553,8 @@ def test_the_orbit_state_table_says_what_the_whole_state_is():
     sweep["regime_code"] = (("branch", "rpm", "node"), codes)
     rows = orbit_state_rows(branch, sweep)
     assert [r["full_state"] for r in rows] == [
-        "periodic", "periodic at the observed nodes, chaotic in the full state", "chaotic",
+        "periodic", "periodic at the recorded nodes, irregular in the full state (chaotic: its exponent positive)",
+        "chaotic",
         "unknown: shooting did not converge and the exponent is not positive beyond its error"]
     assert rows[0]["largest_multiplier"] == 0.78 and np.isnan(rows[1]["largest_multiplier"])
     assert rows[2]["sweep_regimes"] == "node 5: period-1; node 14: chaotic" and rows[1]["lyapunov_per_s"] == 130.0

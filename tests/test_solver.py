@@ -9,7 +9,7 @@ from scipy.integrate import solve_ivp
 
 from rotorstudy.solver import (advance, build_system, case_from_dict, run_operating_point,
                                start_state)
-from rotorstudy.solver.simulate import State
+from rotorstudy.solver.state import State
 from rotorstudy.yamlio import load_yaml
 
 from conftest import ENGINE
@@ -119,7 +119,7 @@ def test_block_order_inverse_is_the_dense_inverse(paper_system_short):
     a = s.assembly
     perm, starts = sa["perm"], sa["blk_start"]
     assert sorted(np.diff(starts)) == [32, 32, 44, 44]
-    A = effective_matrix(a.K, s.Ct, a.M, s.dt, sa["rho_inf"])[np.ix_(perm, perm)]
+    A = effective_matrix(a.K, s.Ct, a.M, sa["scheme"])[np.ix_(perm, perm)]
     inv = np.zeros_like(A)
     for b in range(len(starts) - 1):
         s0, s1 = starts[b], starts[b + 1]
@@ -245,17 +245,17 @@ def test_system_at_a_new_speed_like_a_fresh_build():
 def test_step_kernels_match_dense_linear_algebra(paper_system_short):
     """The step's sparse history product, ``A q``, ``P g`` by column ranges and the small LU
     against their dense NumPy twins on the paper's engine (block order)."""
-    from rotorstudy.solver.linear_step import (_add_columns, _effective_product, _history_product, alpha_parameters,
-                                               effective_matrix, history_operator)
+    from rotorstudy.solver.linear_step import (_add_columns, _effective_product, _history_product, effective_matrix,
+                                               history_operator)
     from rotorstudy.solver.link_solve import _lu_factor, _lu_solve
 
     s = paper_system_short
     sa, a = s.step_arrays, s.assembly
     perm = sa["perm"]
     M, Ct, K = (m[np.ix_(perm, perm)] for m in (a.M, s.Ct, a.K))
-    A = effective_matrix(K, Ct, M, s.dt, sa["rho_inf"])
-    ptr, idx, val, a_val = history_operator(K, Ct, M, A, sa["rho_inf"])
-    _, af, _, _ = alpha_parameters(sa["rho_inf"])
+    A = effective_matrix(K, Ct, M, sa["scheme"])
+    ptr, idx, val, a_val = history_operator(K, Ct, M, A, sa["scheme"])
+    af = sa["scheme"].af
     rng = np.random.default_rng(11)
     n = len(perm)
     uw, q, f = rng.normal(size=(n, 2)), rng.normal(size=n), rng.normal(size=n)
@@ -371,7 +371,7 @@ def test_fused_and_sparse_linear_parts_give_the_same_step(doc):
 
 def test_fused_history_kernels_match_dense_linear_algebra(paper_system_short):
     """``_fused_history`` and ``_add_harmonic_response`` against ``A^-1`` applied densely."""
-    from rotorstudy.solver.linear_step import (_add_harmonic_response, _fused_history, alpha_parameters,
+    from rotorstudy.solver.linear_step import (_add_harmonic_response, _fused_history,
                                                block_inverse, effective_matrix, fused_history_operator,
                                                harmonic_columns)
 
@@ -379,9 +379,9 @@ def test_fused_history_kernels_match_dense_linear_algebra(paper_system_short):
     sa, a = s.step_arrays, s.assembly
     perm, starts = sa["perm"], sa["blk_start"]
     M, Ct, K = (m[np.ix_(perm, perm)] for m in (a.M, s.Ct, a.K))
-    A = effective_matrix(K, Ct, M, s.dt, sa["rho_inf"])
-    _, af, _, _ = alpha_parameters(sa["rho_inf"])
-    H = fused_history_operator(M, Ct, A, starts, sa["rho_inf"])
+    A = effective_matrix(K, Ct, M, sa["scheme"])
+    af = sa["scheme"].af
+    H = fused_history_operator(M, Ct, A, starts, sa["scheme"])
     rng = np.random.default_rng(3)
     n = len(perm)
     uw, q, qf = rng.normal(size=(2, n)), rng.normal(size=n), rng.normal(size=n)
@@ -488,7 +488,7 @@ def test_integration_options_are_typed_checked_once_and_shared_unchanged(tmp_pat
 
     from rotorstudy.io import WORK_COUNTS as DATASET_WORK_COUNTS
     from rotorstudy.solver.case import CaseError, IntegrationOptions
-    from rotorstudy.solver.simulate import WORK_COUNTS
+    from rotorstudy.solver.stepping import WORK_COUNTS
 
     opts = IntegrationOptions.from_mapping({"steps_per_revolution": 128, "max_transient_revolutions": 50})
     assert isinstance(opts.steps_per_revolution, int) and isinstance(opts.max_transient_revolutions, float)

@@ -110,11 +110,12 @@ def test_sweep_point_is_the_steady_state_of_a_long_run(rpm):
     """A speed reached by continuation in a sweep records the same steady state as a run from the
     static equilibrium many times longer: same regime class, Poincare spread within
     max(0.005, 20 %), peak-to-peak within 1 % (nodes 5 and 14, Fig 10a configuration). The speed
-    has a verdict before the cap: settled, or steady but irregular where the outer rings rattle
-    inside the 1 um clearance and the orbit repeats only to 0.1-0.6 % of its peak-to-peak, about
-    the settle tolerance (which of the two depends on rounding: the rattling is irregular)."""
+    has a verdict before the cap: settled, or periodic at the recorded nodes but irregular in the
+    full state where the outer rings rattle inside the 1 um clearance and the orbit repeats only
+    to 0.1-0.6 % of its peak-to-peak, about the settle tolerance (which of the two depends on
+    rounding: the rattling is irregular)."""
     ds = sweep_chunk(FIG10A, [rpm - 300.0, rpm - 150.0, rpm], 1200.0, "test")
-    assert VERDICTS[int(ds["verdict"].values[-1])] in ("settled", "steady_irregular")
+    assert VERDICTS[int(ds["verdict"].values[-1])] in ("settled", "periodic_at_nodes")
     long_case = case_from_dict(dict(FIG10A, integration=dict(min_transient_revolutions=1500,
                                                             max_transient_revolutions=1500)))
     s = build_system(long_case, rpm)
@@ -149,7 +150,7 @@ def test_drift_is_told_from_scatter():
     """The stationarity test of the steady-state verdict: window statistics that scatter about a
     level do not drift; the same scatter on a slope of five times it does; too few tests to tell
     count as drifting (seeded)."""
-    from rotorstudy.solver.simulate import drifting
+    from rotorstudy.solver.steady_state import drifting
 
     rng = np.random.default_rng(7)
     t = np.arange(12.0)
@@ -161,12 +162,58 @@ def test_drift_is_told_from_scatter():
     assert drifting(t[:3], 0.5 + noise[:3], tol=0.0025)
 
 
+def test_a_residual_that_falls_as_a_transient_does_is_told_from_one_that_scatters():
+    """The rule that keeps a slowly dying whirl from being called irregular: residuals on an
+    exponential decay (a tenth over the span, with 1 % scatter) are decaying; the same scatter
+    about a level, a level alone, and residuals at the tolerance are not (seeded)."""
+    from rotorstudy.solver.steady_state import decaying
+
+    rng = np.random.default_rng(11)
+    t = np.arange(10.0)
+    noise = np.exp(rng.normal(size=10) * 0.01)
+    tol = 0.0025
+    assert decaying(t, 0.01 * np.exp(-0.15 * t / t[-1]) * noise, tol)
+    assert not decaying(t, 0.01 * np.exp(-0.05 * t / t[-1]) * noise, tol)  # under a tenth: irregular if it stays
+    assert not decaying(t, 0.01 * np.exp(rng.normal(size=10) * 0.3), tol)  # scatter, no trend
+    assert not decaying(t, np.full(10, 0.01), tol)
+    assert not decaying(t, np.full(10, 0.5 * tol), tol)  # below the tolerance: decides nothing
+    assert not decaying(t[:3], 0.01 * np.exp(-t[:3]), tol)  # too few to tell
+
+
+def test_the_coordinates_that_kept_a_run_from_settling_are_named():
+    """Two nodes, one repeating exactly, one with a 1 % irregular part in y: the per-coordinate
+    residuals put it on node 14 y alone, their largest is the run's residual, and the words name it."""
+    from rotorstudy.solver.operating_point import deciding_coordinates
+    from rotorstudy.solver.steady_state import coordinate_residuals, settle_residuals
+
+    rng = np.random.default_rng(2)
+    t = np.arange(4000) * 2 * np.pi / 100
+    h = np.column_stack([np.cos(t), np.sin(t), np.cos(t), np.sin(t) + 0.01 * rng.normal(size=t.size)])
+    per = coordinate_residuals(h, 1000, 2000, 2)
+    assert per.shape == (2, 4) and per[:, :3].max() < 1e-12 and per[0, 3] > 0.01
+    assert (per[0].max(), per[1].max()) == settle_residuals(h, 1000, 2000, 2)
+    words = deciding_coordinates(per, [(5, "x"), (5, "y"), (14, "x"), (14, "y")], 0.0025)
+    assert words.startswith("orbit residual above the tolerance at node 14 y") and "node 5" not in words
+
+
+def test_a_sweep_calls_an_irregular_state_with_periodic_nodes_periodic_at_nodes():
+    from rotorstudy.analysis.regimes import VERDICT_WORDS, VERDICTS, refined_verdict
+
+    assert refined_verdict("steady_irregular", ["period-1", "period-2"]) == "periodic_at_nodes"
+    assert refined_verdict("chaotic_state", ["period-1"]) == "periodic_at_nodes"
+    assert refined_verdict("steady_irregular", ["period-1", "chaotic"]) == "steady_irregular"
+    assert refined_verdict("unsettled", ["period-1"]) == "unsettled"
+    assert refined_verdict("settled", ["period-1"]) == "settled"
+    assert VERDICTS.index("settled") == 0 and VERDICTS.index("chaotic_state") == 3  # codes of old datasets kept
+    assert set(VERDICT_WORDS) == set(VERDICTS)
+
+
 @pytest.mark.parametrize("window, lag, nodes", [(7680, 15360, 2), (600, 1800, 3), (3, 2, 1)])
 def test_the_compiled_settle_measures_are_their_numpy_twins_to_the_bit(window, lag, nodes):
     """The steady-state test's kernel (one pass) gives its readable twins' residuals and window
     levels exactly, on decaying two-frequency orbits with noise (seeded); a non-finite sample
     gives NaN."""
-    from rotorstudy.solver.simulate import _window_levels, settle_measures, settle_residuals
+    from rotorstudy.solver.steady_state import _window_levels, settle_measures, settle_residuals
 
     rng = np.random.default_rng(11)
     t = np.arange(lag + window) * 1e-4
@@ -184,7 +231,7 @@ def test_the_compiled_settle_measures_are_their_numpy_twins_to_the_bit(window, l
 def test_history_buffer_keeps_the_last_samples():
     """The run's sample buffer, appended in slices of any size, holds what concatenating them
     and keeping the tail would (seeded)."""
-    from rotorstudy.solver.simulate import _History
+    from rotorstudy.solver.operating_point import _History
 
     rng = np.random.default_rng(3)
     h = _History(keep=50, width=2)
@@ -310,7 +357,7 @@ def test_the_chaos_test_runs_only_where_the_stationarity_test_has_no_time_and_a_
     test has no time before the cap), the chaos test runs, and the transient from the static
     equilibrium, however slow it is said to be, gives a negative exponent: the speed is not
     ended as chaotic, the run goes on (here to the cap, the lag being the 5 s it was told)."""
-    from rotorstudy.solver.simulate import settling_plan
+    from rotorstudy.solver.steady_state import settling_plan
 
     system = build_system(_study_case("linrub_kc_low"), 20100.0)
     assert settling_plan(system).chaos_start == -1
@@ -334,7 +381,7 @@ def test_a_motion_steady_from_its_first_step_ends_at_the_tests_least_steps():
     (the record and the lag filled, two tests passed), while the run that reached that state
     from the static equilibrium took more (its transient); with a cap of one revolution the run
     from the static equilibrium ends unsettled at the cap's least steps."""
-    from rotorstudy.solver.simulate import settling_plan
+    from rotorstudy.solver.steady_state import settling_plan
 
     system = build_system(_study_case("linrub_kc_low"), 20100.0)
     plan = settling_plan(system)
@@ -352,3 +399,36 @@ def test_a_motion_steady_from_its_first_step_ends_at_the_tests_least_steps():
     assert plan.least_steps("chaotic_state") == -1  # no chaos test at this speed
     with pytest.raises(ValueError, match="diverged"):
         plan.least_steps("diverged")
+
+
+def test_every_speed_not_settled_with_periodic_nodes_is_explained():
+    """The explanations table of a synthetic sweep: the periodic_at_nodes and the unsettled speed
+    whose nodes are period-n are listed with the coordinate that decided them and every one above
+    the study's tolerance; a settled, a diverged and an irregular speed with a chaotic node are not."""
+    import json
+
+    import xarray as xr
+
+    from rotorstudy.comparison import verdict_explanation_rows
+
+    codes = [VERDICTS.index(v) for v in ("settled", "periodic_at_nodes", "unsettled", "steady_irregular", "unsettled")]
+    regimes = np.array([[0, 0], [0, 1], [0, 0], [0, REGIMES.index("chaotic")], [0, 0]])
+    orbit = np.zeros((5, 2, 2))
+    orbit[1, 1, 1], orbit[1, 0, 0] = 0.004, 0.003
+    orbit[2, 0, 1] = 0.02
+    ds = xr.Dataset({
+        "verdict": (("branch", "rpm"), np.array([codes])),
+        "regime_code": (("branch", "rpm", "node"), regimes[None]),
+        "diverged": (("branch", "rpm"), np.array([[False, False, False, False, True]])),
+        "coordinate_residual": (("branch", "rpm", "node", "direction"), orbit[None]),
+        "coordinate_statistics_residual": (("branch", "rpm", "node", "direction"), 0.5 * orbit[None]),
+        **{k: (("branch", "rpm"), np.full((1, 5), 1.0)) for k in (
+            "settle_residual", "settle_statistics_residual", "lyapunov_exponent", "lyapunov_standard_error",
+            "transient_revolutions")}},
+        coords={"branch": ["up"], "rpm": [1.0, 2.0, 3.0, 4.0, 5.0], "node": [5, 14], "direction": ["x", "y"]},
+        attrs={"integration": json.dumps({"settle_tolerance": 0.0025})})
+    rows = verdict_explanation_rows({"s": ds})
+    assert [(r["rpm"], r["verdict"]) for r in rows] == [(2.0, "periodic_at_nodes"), (3.0, "unsettled")]
+    assert rows[0]["largest_coordinate"] == "node 14 y" and rows[0]["largest_coordinate_residual"] == 0.004
+    assert rows[0]["coordinates_above_tolerance"] == "node 14 y 0.004; node 5 x 0.003"
+    assert rows[1]["largest_coordinate"] == "node 5 y" and rows[0]["node_regimes"] == "node 5: period-1; node 14: period-2"

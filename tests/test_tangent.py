@@ -6,19 +6,21 @@ import pytest
 
 from rotorstudy.solver import build_system, case_from_dict
 from rotorstudy.solver.engine_orbits import engine_flow, engine_flow_jvp, forcing_period_steps
-from rotorstudy.solver.simulate import advance, start_state
-from rotorstudy.solver.tangent import step_tangent_reference
+from rotorstudy.solver.state import start_state
+from rotorstudy.solver.stepping import advance
+from rotorstudy.solver.tangent_reference import step_tangent_reference
 
 from test_steady_state import ENGINE
 
 SFDS = ["sfd2", "sfd3", "sfd4", "sfd6"]
 
 
-def _system(supports, rub, rpm, reduced=False, steps=256):
+def _system(supports, rub, rpm, reduced=False, steps=256, scheme=None):
+    integration = dict(steps_per_revolution=steps, **(scheme or {}))
     doc = dict(engine=str(ENGINE), speed_ratio=1.5, bearing_clearance=1e-6,
                supports=dict(variant=supports, sfds=[] if supports == "linear" else SFDS),
                unbalance=[dict(node=5, value=1e-5), dict(node=14, value=2e-5)], record_nodes=[5],
-               rub=dict(enabled=rub, k_c=1e9), integration=dict(steps_per_revolution=steps))
+               rub=dict(enabled=rub, k_c=1e9), integration=integration)
     if reduced:
         doc["reduction"] = {"max_frequency": 10000.0}
     return build_system(case_from_dict(doc), rpm)
@@ -100,13 +102,14 @@ def test_the_tangent_is_the_derivative_of_the_flow_map():
 
 
 def _amplification_matrix(system):
-    """The generalized-alpha step of a linear engine (no links) as the 3n x 3n map of
-    ``(q, v, a)``, from the scheme's equations (Chung and Hulbert 1993) by dense algebra."""
-    from rotorstudy.solver.linear_step import alpha_parameters
+    """The step of a linear engine (no links) by the case's scheme of the generalized-alpha family
+    as the 3n x 3n map of ``(q, v, a)``, from the scheme's equations (Chung and Hulbert 1993) by
+    dense algebra, with the scheme's ``(alpha_m, alpha_f, gamma, beta)``."""
+    from rotorstudy.solver.schemes import time_scheme
 
     M, K, Ct = system.assembly.M, system.assembly.K, system.Ct
     n, dt = system.n, system.dt
-    am, af, gamma, beta = alpha_parameters(float(system.case.integration.rho_inf))
+    am, af, gamma, beta = time_scheme(system.case.integration).parameters()
     I, Z = np.eye(n), np.zeros((n, n))
     # unknowns (q1, v1, a1): the balance at the intermediate instants and the Newmark relations
     lhs = np.block([[(1 - af) * K, (1 - af) * Ct, (1 - am) * M],
@@ -118,16 +121,18 @@ def _amplification_matrix(system):
     return np.linalg.solve(lhs, rhs)
 
 
-def test_on_a_linear_engine_the_monodromy_is_the_discrete_map_and_tends_to_exp_lambda_t():
+@pytest.mark.parametrize("scheme", [None, dict(scheme="hht_alpha", rho_inf=0.8)], ids=["generalized_alpha", "hht_alpha"])
+def test_on_a_linear_engine_the_monodromy_is_the_discrete_map_and_tends_to_exp_lambda_t(scheme):
     """Linear supports, no rub (no links): the tangent over a forcing period is the scheme's
     amplification matrix to that power to 1e-8; its least-damped multipliers approach
     exp(lambda T) of the continuous eigenvalues as the step shrinks (second order: the error
-    at 512 steps per revolution is under a third of that at 256)."""
+    at 512 steps per revolution is under a third of that at 256). For the default scheme and
+    for HHT-alpha, which the step loop runs from its constants alone (solver/schemes.py)."""
     from rotorstudy.solver.linearised import linearised_links, state_matrix
 
     errors = []
     for steps in (256, 512):
-        system = _system("linear", False, 12000.0, reduced=True, steps=steps)
+        system = _system("linear", False, 12000.0, reduced=True, steps=steps, scheme=scheme)
         n, N = system.n, forcing_period_steps(system)
         eye = np.eye(3 * n)
         mono = _compiled(system, start_state(system), eye, N).T  # column j: the image of e_j
@@ -191,7 +196,7 @@ def test_the_tangent_replayed_along_a_kept_run_is_the_tangent_carried_with_it(re
     trajectory (``advance(keep_links=True)``, ``replay_tangent``) are the vectors carried along
     that run, to rounding, the first time (which linearises every step) and again from the kept
     linearisations; the run itself is unchanged by keeping its trajectory."""
-    from rotorstudy.solver.simulate import replay_tangent
+    from rotorstudy.solver.stepping import replay_tangent
 
     system = _system("nonlinear", True, 21000.0, reduced)
     state = start_state(system)

@@ -4,13 +4,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from .analysis.regimes import REGIMES, VERDICTS, regime_intervals
+from .analysis.regimes import REGIMES, VERDICT_WORDS, VERDICTS, regime_intervals
 from .io import LEAST_STEPS, WORK_COUNTS, unsettled, write_csv, write_text
 
 
 def regime_class(label: str) -> str:
     """Coarse class used to compare with the paper: periodic, quasi-periodic, chaotic, diverged."""
     return "periodic" if label.startswith("period-") else label
+
+
+def verdict_count(ds, verdict: str) -> int:
+    """How many speeds of a sweep (one branch) have ``verdict`` (0 in a dataset without verdicts)."""
+    return int((ds["verdict"].values == VERDICTS.index(verdict)).sum()) if "verdict" in ds else 0
 
 
 def figure_regimes(ds, node: int, spool: str, branch: str | None = None):
@@ -89,10 +94,12 @@ def write_comparison_markdown(comparisons: list, path) -> None:
              "quasi-periodic, chaotic; 'agreement' is the share of our grid speeds inside the paper's interval",
              "that fall in the paper's class. Speeds in rpm of the figure's own rotor. Labels from",
              "rotorstudy.analysis.regimes (Poincare period, 0-1 test); run-up branch.", ""]
-    lines += ["| figure | speeds compared | agreement | unsettled speeds |", "| --- | --- | --- | --- |"]
+    lines += ["| figure | speeds compared | agreement | unsettled speeds | "
+              f"{VERDICT_WORDS['periodic_at_nodes']} |", "| --- | --- | --- | --- | --- |"]
     for c in comparisons:
         ag = "-" if not c["speeds_compared"] else f"{100 * c['overall_agreement']:.0f} %"
-        lines.append(f"| {c['figure']} | {c['speeds_compared']} | {ag} | {c.get('unsettled', '-')} |")
+        lines.append(f"| {c['figure']} | {c['speeds_compared']} | {ag} | {c.get('unsettled', '-')} | "
+                     f"{c.get('periodic_at_nodes', '-')} |")
     lines.append("")
     for c in comparisons:
         lines += [f"## {c['figure']}", "", f"Paper: {c['text']}", "", f"rotorstudy: {c['ours_sequence']}", ""]
@@ -125,6 +132,8 @@ def steady_state_rows(datasets: dict) -> list:
                 else np.zeros(ok.sum(), bool)
             chaotic = (sel["verdict"].values[ok] == VERDICTS.index("chaotic_state")) if "verdict" in sel \
                 else np.zeros(ok.sum(), bool)
+            at_nodes = (sel["verdict"].values[ok] == VERDICTS.index("periodic_at_nodes")) if "verdict" in sel \
+                else np.zeros(ok.sum(), bool)
             tr = sel["transient_revolutions"].values[ok] if "transient_revolutions" in sel else np.full(ok.sum(), np.nan)
             q = np.nanpercentile(tr, [0, 25, 50, 75, 100]) if np.isfinite(tr).any() else [np.nan] * 5
             work = {k: int(sel[k].values.sum()) for k in WORK_COUNTS if k in sel}  # machine-independent work
@@ -134,6 +143,7 @@ def steady_state_rows(datasets: dict) -> list:
             rows.append(dict(study=study, branch=str(b), speeds=int(len(ok)), diverged=int((~ok).sum()),
                              settled=int(settled.sum()), settled_percent=round(100.0 * settled.mean(), 1) if len(settled) else 0.0,
                              steady_irregular=int(steady.sum()), chaotic_state=int(chaotic.sum()),
+                             periodic_at_nodes=int(at_nodes.sum()),
                              unsettled=int(unsettled(sel).sum()),
                              transient_min=float(q[0]), transient_q25=float(q[1]), transient_median=float(q[2]),
                              transient_q75=float(q[3]), transient_max=float(q[4]),
@@ -145,12 +155,76 @@ def steady_state_rows(datasets: dict) -> list:
 def write_steady_states(datasets: dict, path) -> list:
     rows = steady_state_rows(datasets)
     write_csv(path, rows, list(rows[0]), [
-        "steady states of every sweep (rotorstudy.solver.simulate): speeds that settled (repeat to the tolerance),",
-        "that are steady but irregular (stationary statistics above it), and unsettled at the transient's cap;",
+        "steady states of every sweep (rotorstudy.solver.steady_state): speeds that settled (repeat to the tolerance),",
+        "that are steady but irregular (stationary statistics above it), that are chaotic (the chaos test), that are",
+        "periodic at the recorded nodes but irregular in the full state (a steady_irregular or chaotic_state whose nodes",
+        "the classification calls period-n: periodic_at_nodes), and unsettled at the transient's cap;",
         "and the transient integrated before the record (revolutions of the reference spool: min, quartiles, max);",
         "the work: time steps, Newton updates, link-force evaluations and LU factorizations (the same on any machine),",
         "and least_steps, the steps the steady-state test's rules require for the same verdicts (a motion steady from",
         "each speed's first step; -1: not recorded)"])
+    return rows
+
+
+VERDICT_EXPLANATION_FIELDS = ["study", "branch", "rpm", "verdict", "node_regimes", "settle_residual",
+                              "settle_statistics_residual", "largest_coordinate", "largest_coordinate_residual",
+                              "coordinates_above_tolerance", "lyapunov_per_s", "lyapunov_standard_error",
+                              "transient_revolutions"]
+
+
+def settle_tolerance(ds) -> float:
+    """The settle tolerance a sweep's speeds were tested to (its ``integration`` attribute)."""
+    import json
+
+    return float(json.loads(ds.attrs.get("integration", "{}")).get("settle_tolerance", float("nan")))
+
+
+def verdict_explanation_rows(datasets: dict) -> list:
+    """Per study, branch and speed whose verdict is not settled while every recorded node is
+    period-n (steady_irregular or chaotic_state refined to periodic_at_nodes, and unsettled):
+    which recorded coordinates kept it from settling and by how much (each coordinate's orbit
+    and statistics residuals of the last test, relative to its node's peak-to-peak, above
+    the study's settle tolerance), and the state's largest Lyapunov exponent where the chaos test
+    measured it."""
+    rows = []
+    for study, ds in datasets.items():
+        if "verdict" not in ds or "coordinate_residual" not in ds:
+            continue
+        tol = settle_tolerance(ds)
+        for b in ds["branch"].values:
+            sel = ds.sel(branch=b)
+            for i, rpm in enumerate(sel["rpm"].values):
+                verdict = VERDICTS[int(sel["verdict"].values[i])]
+                labels = [REGIMES[int(c)] for c in sel["regime_code"].values[i]]
+                if verdict == "settled" or bool(sel["diverged"].values[i]) or \
+                        not all(lab.startswith("period-") for lab in labels):
+                    continue
+                per = np.maximum(sel["coordinate_residual"].values[i], sel["coordinate_statistics_residual"].values[i])
+                names = [f"node {int(nd)} {d}" for nd in sel["node"].values for d in sel["direction"].values]
+                flat = per.ravel()
+                order = [j for j in np.argsort(-np.nan_to_num(flat, nan=-1.0)) if np.isfinite(flat[j])]
+                rows.append(dict(
+                    study=study, branch=str(b), rpm=float(rpm), verdict=verdict,
+                    node_regimes="; ".join(f"node {int(nd)}: {lab}" for nd, lab in zip(sel["node"].values, labels)),
+                    settle_residual=float(sel["settle_residual"].values[i]),
+                    settle_statistics_residual=float(sel["settle_statistics_residual"].values[i]),
+                    largest_coordinate=names[order[0]] if order else "",
+                    largest_coordinate_residual=float(flat[order[0]]) if order else float("nan"),
+                    coordinates_above_tolerance="; ".join(f"{names[j]} {flat[j]:.2g}" for j in order if flat[j] > tol),
+                    lyapunov_per_s=float(sel["lyapunov_exponent"].values[i]),
+                    lyapunov_standard_error=float(sel["lyapunov_standard_error"].values[i]),
+                    transient_revolutions=float(sel["transient_revolutions"].values[i])))
+    return rows
+
+
+def write_verdict_explanations(datasets: dict, path) -> list:
+    rows = verdict_explanation_rows(datasets)
+    tols = sorted({settle_tolerance(ds) for ds in datasets.values()})
+    write_csv(path, rows, VERDICT_EXPLANATION_FIELDS, [
+        "every speed not settled whose recorded nodes the classification calls period-n, and why: its verdict",
+        f"(periodic_at_nodes: {VERDICT_WORDS['periodic_at_nodes']}), the last test's residuals (relative to the",
+        "node's peak-to-peak; settle tolerance " + ", ".join(f"{t:g}" for t in tols) + "), the coordinate with the largest of its orbit and",
+        "statistics residuals and every one above the tolerance, the chaos test's exponent (1/s; NaN: not tested)"])
     return rows
 
 

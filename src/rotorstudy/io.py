@@ -14,6 +14,7 @@ import xarray as xr
 from . import __version__
 from .analysis.regimes import REGIMES, VERDICTS
 from .analysis.signals import amplitude_spectrum, peak_to_peak, poincare_section
+from .solver.schemes import time_scheme
 
 
 #: the project's root directory when rotorstudy runs from its source tree (src/rotorstudy)
@@ -70,7 +71,7 @@ def case_provenance(case, engine, extra: dict | None = None) -> dict:
         "engine_file": project_path(engine.path),
         "engine_sha256": engine.sha256,
         "reference_spool": _reference_spool(engine),
-        "integrator": "generalized-alpha (Chung-Hulbert), Newton on link coordinates",
+        "integrator": f"{time_scheme(case.integration).describe()}, Newton on the link coordinates",
         "integration": json.dumps(case.integration.as_dict(), sort_keys=True),
         "model": model,
         "created_utc": created,
@@ -105,7 +106,7 @@ def provenance(system, extra: dict | None = None) -> dict:
 
 def operating_point_dataset(system, record) -> xr.Dataset:
     """Time histories, orbits, Poincare sections and spectra of one operating point."""
-    from .solver.simulate import section_clocks  # here: the figure and table jobs need not import the solver
+    from .solver.operating_point import section_clocks  # here: the figure and table jobs need not import the solver
 
     nodes = sorted({k[0] for k in record.dofs})
     t = record.t
@@ -209,6 +210,13 @@ SWEEP_VARIABLES = {
                                                         "removed)"),
     "whirl_direction": Variable(("rpm", "node"), "1", "sense of whirl about the mean position: +1 forward (with the "
                                                       "spin), -1 backward"),
+    "start_q": Variable(("rpm", "state_dof"), "m", "model coordinates at the start of this speed"),
+    "start_v": Variable(("rpm", "state_dof"), "m/s", "their velocities"),
+    "start_a": Variable(("rpm", "state_dof"), "m/s2", "their accelerations"),
+    "start_angles": Variable(("rpm", "spool"), "rad", "spool angles at the start of this speed"),
+    "start_time": Variable(("rpm",), "s", "time at the start of this speed"),
+    "start_max_transient_revolutions": Variable(("rpm",), "1", "the transient cap of this speed, revolutions "
+                                                               "(NaN: the case's max_transient_revolutions)"),
     "final_q": Variable(("state_dof",), "m", "model coordinates at the end of the chunk"),
     "final_v": Variable(("state_dof",), "m/s", "their velocities"),
     "final_a": Variable(("state_dof",), "m/s2", "their accelerations"),
@@ -222,6 +230,15 @@ SWEEP_VARIABLES = {
                                                "peak-to-peak"),
     "settle_statistics_residual": Variable(("rpm",), "1", "last steady-state test: largest change of the window "
                                                           "max/min/mean / peak-to-peak"),
+    "local_error_estimate": Variable(("rpm",), "1", "largest local error estimate of a step over the record "
+                                                    "(Zienkiewicz-Xie, (beta - 1/6) dt^2 (a[n+1] - a[n])) / its "
+                                                    "node's peak-to-peak"),
+    "coordinate_residual": Variable(_PER_NODE, "1", "last steady-state test: each coordinate's orbit residual "
+                                                    "max |q(t) - q(t - lag)| / its node's peak-to-peak (the largest is "
+                                                    "settle_residual)"),
+    "coordinate_statistics_residual": Variable(_PER_NODE, "1", "last steady-state test: each coordinate's largest "
+                                                               "change of its window max/min/mean / its node's "
+                                                               "peak-to-peak (the largest is settle_statistics_residual)"),
     "decay_time": Variable(("rpm",), "s", "decay time of the least-damped mode of the linearised engine at this speed "
                                           "(inf: an undamped mode, -inf: a growing one)"),
     "lag_revolutions": Variable(("rpm",), "1", "revolutions between the two windows the steady-state test compared"),
@@ -243,14 +260,14 @@ SWEEP_VARIABLES = {
                                            "-1: none)"),
 }
 
-#: the work counters of a run (:attr:`rotorstudy.solver.simulate.Record.work`), one variable each
+#: the work counters of a run (:attr:`rotorstudy.solver.state.Record.work`), one variable each
 WORK_COUNTS = ("steps", "newton_updates", "link_evaluations", "factorizations")
 
 #: the steps the steady-state test's rules require at a speed for its verdict, against which
-#: ``steps`` is measured (:meth:`rotorstudy.solver.simulate._Plan.least_steps`)
+#: ``steps`` is measured (:meth:`rotorstudy.solver.steady_state._Plan.least_steps`)
 LEAST_STEPS = "least_steps"
 
-#: the steady-state test's values per speed (:class:`rotorstudy.solver.simulate.Settling`)
+#: the steady-state test's values per speed (:class:`rotorstudy.solver.state.Settling`)
 SETTLING_VARIABLES = ("settled", "verdict", "transient_revolutions", "settle_residual", "settle_statistics_residual",
                       "decay_time", "lag_revolutions", "time_step", "lyapunov_exponent", "lyapunov_standard_error")
 

@@ -28,12 +28,38 @@ import numpy as np
 REGIMES = ("period-1", "period-2", "period-3", "period-4", "period-5", "period-6", "period-7", "period-8",
            "quasi-periodic", "chaotic", "diverged")
 
-#: the verdicts of the steady-state test (rotorstudy.solver.simulate.run_operating_point), in the
+#: the verdicts of the steady-state test (rotorstudy.solver.operating_point.run_operating_point), in the
 #: order of their codes in a dataset: the motion repeats to the tolerance; it does not, but its
 #: statistics are stationary (irregular motion, or a periodic one with an irregular part above the
 #: tolerance); neither before the transient's cap; the state's largest Lyapunov exponent is
-#: positive beyond its errors (the chaos test, where the stationarity test has no time before the cap)
-VERDICTS = ("settled", "steady_irregular", "unsettled", "chaotic_state")
+#: positive beyond its errors (the chaos test, where the stationarity test has no time before the cap);
+#: and, given by a sweep from the classification of its record, the steady_irregular or
+#: chaotic_state whose recorded nodes are all period-n within the classification's tolerance
+#: (the outer rings rattling in a 1 um clearance under a periodic rotor): a state of its own,
+#: sized by its residual (the irregular part's share of the peak-to-peak) and its exponent
+VERDICTS = ("settled", "steady_irregular", "unsettled", "chaotic_state", "periodic_at_nodes")
+
+#: the verdicts in words, the same in the figures' legends, the tables and the orbit states
+VERDICT_WORDS = {
+    "settled": "settled: repeats to the tolerance",
+    "steady_irregular": "steady, irregular: stationary statistics, does not repeat",
+    "unsettled": "unsettled: no verdict before the transient's cap",
+    "chaotic_state": "chaotic state: largest Lyapunov exponent positive",
+    "periodic_at_nodes": "periodic at the recorded nodes, irregular in the full state",
+}
+
+#: the verdicts a sweep refines to ``periodic_at_nodes`` where every recorded node is period-n
+REFINED_VERDICTS = ("steady_irregular", "chaotic_state")
+
+
+def refined_verdict(verdict: str, node_regimes) -> str:
+    """The sweep's verdict of a speed: ``periodic_at_nodes`` for a steady_irregular or
+    chaotic_state whose recorded nodes' regimes (names of :data:`REGIMES`) are all period-n,
+    else the steady-state test's own."""
+    labels = list(node_regimes)
+    if verdict in REFINED_VERDICTS and labels and all(lab.startswith("period-") for lab in labels):
+        return "periodic_at_nodes"
+    return verdict
 
 
 def poincare_period(points: np.ndarray, scale: float, rel_tol: float = 0.02, n_max: int = 8, stride: int = 1):

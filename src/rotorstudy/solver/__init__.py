@@ -8,9 +8,8 @@ from .. import lazy_names
 
 _WHERE = {
     "Case": "case", "CaseError": "case", "case_from_dict": "case", "load_case": "case",
-    "Record": "simulate", "Settling": "simulate", "State": "simulate", "advance": "simulate",
-    "restart_state": "simulate", "run_operating_point": "simulate", "section_clocks": "simulate",
-    "start_state": "simulate",
+    "Record": "state", "Settling": "state", "State": "state", "restart_state": "state", "start_state": "state",
+    "advance": "stepping", "run_operating_point": "operating_point", "section_clocks": "operating_point",
     "SimulationError": "system", "System": "system", "build_system": "system", "set_time_step": "system",
     "static_equilibrium": "system",
 }

@@ -40,13 +40,16 @@ class IntegrationOptions:
     steps_per_revolution : int
         Time steps per revolution of the reference spool; ``dt = T_ref / steps_per_revolution``,
         at most ``max_time_step``.
+    scheme : str
+        The time scheme, a name of :data:`rotorstudy.solver.schemes.SCHEMES`:
+        ``generalized_alpha`` (default) or ``hht_alpha``.
     rho_inf : float
-        Spectral radius of generalized-alpha at infinite frequency (0-1).
+        The scheme's spectral radius at infinite frequency (generalized-alpha 0-1, HHT-alpha 0.5-1).
     max_time_step : float
         Largest time step, s: below 9400 rpm 256 steps per revolution left the ball-pass
         contacts under-resolved (0.5-0.9 % in a peak-to-peak at 6300 rpm).
     settle_tolerance : float
-        The steady-state test (:mod:`rotorstudy.solver.simulate`): windows of whole forcing
+        The steady-state test (:mod:`rotorstudy.solver.steady_state`): windows of whole forcing
         periods compared a decay time apart until their statistics change by less than this
         times the peak-to-peak.
     settle_window_revolutions, min_transient_revolutions, max_transient_revolutions : float
@@ -68,7 +71,7 @@ class IntegrationOptions:
     bound_factor : float
         A link displacement beyond this times its clearance or gap stops the run.
     chaos_test_revolutions : float
-        The chaos test (:func:`rotorstudy.solver.simulate.run_operating_point`) at a speed whose
+        The chaos test (:func:`rotorstudy.solver.operating_point.run_operating_point`) at a speed whose
         decay time leaves the stationarity test no verdict before the cap: the largest
         Lyapunov exponent of the state over this many revolutions (0: never tested).
     chaos_test_after_revolutions : float
@@ -81,6 +84,7 @@ class IntegrationOptions:
     """
 
     steps_per_revolution: int = 256
+    scheme: str = "generalized_alpha"
     rho_inf: float = 0.5
     max_time_step: float = 2.5e-5
     settle_tolerance: float = 0.0025
@@ -100,12 +104,22 @@ class IntegrationOptions:
     chaos_test_sigmas: float = 3.0
 
     def __post_init__(self):
+        from .schemes import SCHEMES
+
         for f in fields(self):
             value = getattr(self, f.name)
+            if f.type == "str":
+                continue
             typed = int(value) if f.type == "int" else float(value)
             if f.type == "int" and typed != value:
                 raise CaseError(f"integration.{f.name}: {value!r} is not a whole number")
             object.__setattr__(self, f.name, typed)
+        kind = SCHEMES.get(self.scheme)
+        if kind is None:
+            raise CaseError(f"integration.scheme: {self.scheme!r}; allowed: one of {', '.join(SCHEMES)}")
+        lo, hi = kind.rho_range
+        if not lo <= self.rho_inf <= hi:
+            raise CaseError(f"integration.rho_inf: {self.rho_inf!r} for the {self.scheme} scheme; allowed: {lo:g} to {hi:g}")
 
     @classmethod
     def from_mapping(cls, mapping: dict | None) -> "IntegrationOptions":
@@ -192,6 +206,7 @@ CASE_SCHEMA = {
             "additionalProperties": False,
             "properties": {
                 "steps_per_revolution": {"type": "integer", "minimum": 8, "maximum": MAX_STEPS_PER_REVOLUTION},
+                "scheme": {"enum": ["generalized_alpha", "hht_alpha"]},
                 "rho_inf": {"type": "number", "minimum": 0, "maximum": 1},
                 "max_time_step": _POSITIVE,
                 "settle_tolerance": {"type": "number", "exclusiveMinimum": 0, "maximum": 1},
@@ -313,7 +328,10 @@ def case_from_dict(doc: dict, filename: str = "<case>", base_dir: Path | None = 
         engine_path = base_dir / engine_path
     sup = doc.get("supports", {})
     rub = dict(doc.get("rub", {}))
-    integ = IntegrationOptions.from_mapping(doc.get("integration"))
+    try:
+        integ = IntegrationOptions.from_mapping(doc.get("integration"))
+    except CaseError as exc:
+        raise CaseError(f"{filename}: {exc}") from None
     return Case(
         engine_path=str(engine_path),
         name=doc.get("name", Path(filename).stem),

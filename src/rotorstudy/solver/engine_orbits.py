@@ -9,7 +9,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..orbits import OrbitProblem
-from .simulate import State, advance
+from .state import State
+from .stepping import advance
 from .system import build_system
 
 #: the link solve's tolerance inside a flow map, m: its differences must not be the solver's noise
@@ -162,12 +163,13 @@ class EngineOrbits:
 
     def settled(self, rpm):
         """The time integration at ``rpm`` from the static equilibrium, run by the study's settling
-        test (:func:`~.simulate.run_operating_point`) and on to the next whole forcing period,
+        test (:func:`~.operating_point.run_operating_point`) and on to the next whole forcing period,
         and the largest Lyapunov exponent of the state there (a copy runs it):
         ``(state, verdict, LyapunovEstimate)``, kept per speed; ``(None, "diverged: ...", None)``
         where the integration diverges."""
         from .lyapunov import largest_lyapunov_exponent
-        from .simulate import run_operating_point, start_state
+        from .operating_point import run_operating_point
+        from .state import start_state
         from .system import SimulationError
 
         key = float(rpm)
@@ -259,8 +261,8 @@ class EngineOrbits:
         """``(Phi(x), V dPhi/dx^T)`` at ``rpm``, as :func:`engine_flow_jvp` gives it, with the
         tangent replayed along the last flow when that was from ``x`` (the products of one Newton
         update, or of the multipliers, share their base point): the vectors' cost alone, no link
-        solve (:func:`~.simulate.replay_tangent`; the same numbers)."""
-        from .simulate import replay_tangent
+        solve (:func:`~.stepping.replay_tangent`; the same numbers)."""
+        from .stepping import replay_tangent
 
         x = np.asarray(x, float)
         last = self._last

@@ -70,30 +70,16 @@ Loads = namedtuple("Loads", ["f_const", "exc_dofs", "exc_amp", "exc_omega", "exc
 #: ``PT = (A^-1 B)^T`` (2L, n) and the ranges of its nonzeros (:func:`~.linear_step.column_ranges`);
 #: ``S = B^T A^-1 B``; the link table and spool kinematics (:mod:`rotorstudy.forces.links`: spool
 #: ``s`` turns at ``omegas[s]`` rad/s from ``angle0[s]`` rad at ``t = 0``); the largest allowed
-#: ``|r|`` per link coordinate, m (a divergence guard)
+#: ``|r|`` per link coordinate, m (a divergence guard); the largest SFD eccentricity ratio a run may
+#: reach (``integration.sfd_eps_limit``: the step that reaches it stops the run)
 LinkTable = namedtuple("LinkTable", ["dof_a", "dof_b", "PT", "p_ranges", "S", "kinds", "params", "omegas", "angle0",
-                                     "dirs", "bound"])
+                                     "dirs", "bound", "eps_limit"])
 
 #: DOFs recorded every ``every`` steps (0: none) into ``q`` and ``v``, and the largest SFD
 #: eccentricity ratio each recorded step's link solve evaluated into ``eps``; ``links``: every
 #: step's converged link coordinates and their predictors ``(r, r_hat, rd_hat)`` (steps, 3 x 2L),
 #: what the tangent of the step needs (:func:`~.tangent.tangent_replay`), or no rows: none kept
 Recording = namedtuple("Recording", ["dofs", "every", "q", "v", "eps", "links"])
-
-#: the constants of the scheme for a time step ``dt``: ``alpha_m, alpha_f, gamma, beta``;
-#: ``a1 = cq (q1 - q_hat)``, ``v1 = v_hat + cv (q1 - q_hat)``, ``A = K + cv Ct + cm M``; ``1 / (1 - alpha_f)``
-Scheme = namedtuple("Scheme", ["dt", "am", "af", "gamma", "beta", "cq", "cv", "cm", "inv1f"])
-
-@njit(cache=True)
-def scheme(dt, rho_inf):
-    """The :data:`Scheme` of a time step ``dt`` (s) with spectral radius ``rho_inf`` at infinite frequency."""
-    am = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0)
-    af = rho_inf / (rho_inf + 1.0)
-    gamma = 0.5 - am + af
-    beta = 0.25 * (1.0 - am + af) ** 2
-    return Scheme(dt, am, af, gamma, beta, 1.0 / (beta * dt * dt), gamma / (beta * dt),
-                  (1.0 - am) / ((1.0 - af) * beta * dt * dt), 1.0 / (1.0 - af))
-
 
 @njit(cache=True, _nrt=False)
 def _guard(r, bound):
@@ -127,12 +113,11 @@ def _keep_links(trajectory, step, r, r_hat, rd_hat):
 
 
 @njit(cache=True)
-def generalized_alpha_run(q, v, a, t0, dt, n_steps, rho_inf, linear, loads, links, record, newton, tangent, linear0,
-                          loads0):
+def generalized_alpha_run(q, v, a, t0, sc, n_steps, linear, loads, links, record, newton, tangent, linear0, loads0):
     """Advance ``n_steps`` steps from ``(q, v, a)`` at ``t0`` (m, m/s, m/s^2), in place.
 
-    ``dt``: the time step, s; ``rho_inf``: the spectral radius at infinite frequency, 0-1
-    (1: the trapezoidal rule); ``linear``, ``loads``, ``links``, ``record``, ``newton``: a
+    ``sc``: the scheme's constants for its time step (:class:`~.schemes.Scheme`, a scheme of the
+    generalized-alpha family, :mod:`.schemes`); ``linear``, ``loads``, ``links``, ``record``, ``newton``: a
     :class:`LinearStructure`, :class:`Loads`, :class:`LinkTable`, :class:`Recording` and
     :class:`NewtonOptions`; ``tangent`` a :class:`~.tangent.Tangent` whose vectors are advanced
     with the state, in place (its exact tangent, :mod:`.tangent`; none: ``no_tangent``), and
@@ -153,7 +138,7 @@ def generalized_alpha_run(q, v, a, t0, dt, n_steps, rho_inf, linear, loads, link
         the Newton matrix), the largest SFD eccentricity ratio met, the evaluations of all link
         forces and the LU factorizations of the Newton matrix, over all steps.
     """
-    sc = scheme(dt, rho_inf)
+    dt = sc.dt
     fused = linear.blk_hist.shape[0] > 0
     blk_start, blk_inv, bound = linear.blk_start, linear.blk_inv, links.bound
     kinds, params, omegas, angle0 = links.kinds, links.params, links.omegas, links.angle0
@@ -180,7 +165,7 @@ def generalized_alpha_run(q, v, a, t0, dt, n_steps, rho_inf, linear, loads, link
     _gather(v, links.dof_a, links.dof_b, rd)
     link_phases(t0, links.kinds, links.params, links.omegas, links.angle0, phase)
     eps_peak = link_forces(r, rd, phase, links.kinds, links.params, links.omegas, links.dirs, g, nw.kmat, nw.dmat)
-    if eps_peak >= 1.0:
+    if eps_peak >= links.eps_limit:
         return SFD_CONTACT, 0, 0, eps_peak, 0, 0
     g_prev[:] = g
     if not fused:
@@ -226,8 +211,8 @@ def generalized_alpha_run(q, v, a, t0, dt, n_steps, rho_inf, linear, loads, link
         if status != OK:
             return status, step, newton_total, eps_peak, evaluations, factorizations
         update_state(q, v, a, sc, fused, links, g, g_scaled, q_lin, q_hat, v_hat, aq, rhs)
-        status = _guard(r, bound)
-        if status != OK:
+        status = SFD_CONTACT if eps >= links.eps_limit else _guard(r, bound)
+        if status != OK:  # stopped at the step where it happened
             return status, step + 1, newton_total, eps_peak, evaluations, factorizations
         if record.every > 0 and (step + 1) % record.every == 0:
             n_rec = _record(record, n_rec, q, v, eps)

@@ -1,4 +1,4 @@
-"""The linear part of a generalized-alpha step: the step's operators, built once per speed,
+"""The linear part of a step of the generalized-alpha family (:mod:`.schemes`): the step's operators, built once per speed,
 the kernels that give ``q_lin = A^-1 rhs`` each step (:mod:`rotorstudy.solver.generalized_alpha`),
 and the step's linear phases around the link solve (:func:`link_predictors`,
 :func:`update_state`), which the exact tangent of a step (:mod:`.tangent`) runs too.
@@ -18,22 +18,13 @@ from ..engine.assembly import uncoupled_blocks
 from ..forces.common import cos_sin
 from .link_solve import _affine_product, _gather
 
-def alpha_parameters(rho_inf):
-    """``alpha_m, alpha_f, gamma, beta`` of the generalized-alpha method for ``rho_inf`` in [0, 1]."""
-    am = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0)
-    af = rho_inf / (rho_inf + 1.0)
-    gamma = 0.5 - am + af
-    beta = 0.25 * (1.0 - am + af) ** 2
-    return am, af, gamma, beta
+def effective_matrix(K, Ct, M, sc):
+    """The matrix ``A = K + c_v Ct + c_m M`` of one step of the scheme whose constants are ``sc``
+    (:class:`~.schemes.Scheme`; see the module docstring)."""
+    return K + sc.cv * Ct + sc.cm * M
 
 
-def effective_matrix(K, Ct, M, dt, rho_inf):
-    """The matrix ``A`` of one step (see the module docstring)."""
-    am, af, gamma, beta = alpha_parameters(rho_inf)
-    return K + gamma / (beta * dt) * Ct + (1.0 - am) / ((1.0 - af) * beta * dt * dt) * M
-
-
-def history_operator(K, Ct, M, A, rho_inf):
+def history_operator(K, Ct, M, A, sc):
     """``M``, ``Ct`` and the effective matrix ``A`` on one sparse pattern, for the step's
     right-hand side.
 
@@ -52,8 +43,7 @@ def history_operator(K, Ct, M, A, rho_inf):
     """
     import scipy.sparse as sp
 
-    am, af, gamma, beta = alpha_parameters(rho_inf)
-    blocks = [sp.csr_matrix(M) / (1.0 - af), sp.csr_matrix(Ct) / (1.0 - af), sp.csr_matrix(A)]
+    blocks = [sp.csr_matrix(M) / (1.0 - sc.af), sp.csr_matrix(Ct) / (1.0 - sc.af), sp.csr_matrix(A)]
     pattern = (abs(sp.csr_matrix(M)) + abs(sp.csr_matrix(Ct)) + abs(sp.csr_matrix(K))).tocsr()
     pattern.sort_indices()
     rows = np.repeat(np.arange(pattern.shape[0]), np.diff(pattern.indptr))
@@ -226,21 +216,20 @@ def use_fused_history(blk_start, nnz) -> bool:
     return int((sizes * sizes).sum()) < 4 * int(nnz)
 
 
-def fused_history_operator(M, Ct, A, starts, rho_inf):
+def fused_history_operator(M, Ct, A, starts, sc):
     """The blocks of ``A^-1 M / (1 - alpha_f)`` and ``A^-1 Ct / (1 - alpha_f)`` (block order),
     zero-padded to the largest block: shape (n_blocks, 2, nmax, nmax).
 
     With them the step's ``q_lin = A^-1 rhs`` (module docstring) is
     ``H_M u' + H_C w' - alpha_f/(1 - alpha_f) q0 + A^-1 (loads)`` without forming ``rhs``.
     """
-    _, af, _, _ = alpha_parameters(rho_inf)
     sizes = np.diff(starts)
     out = np.zeros((len(sizes), 2, sizes.max(), sizes.max()))
     for b, (s0, nb) in enumerate(zip(starts[:-1], sizes)):
         blk = slice(s0, s0 + nb)
         Ab = A[blk, blk]
-        out[b, 0, :nb, :nb] = np.linalg.solve(Ab, M[blk, blk]) / (1.0 - af)
-        out[b, 1, :nb, :nb] = np.linalg.solve(Ab, Ct[blk, blk]) / (1.0 - af)
+        out[b, 0, :nb, :nb] = np.linalg.solve(Ab, M[blk, blk]) / (1.0 - sc.af)
+        out[b, 1, :nb, :nb] = np.linalg.solve(Ab, Ct[blk, blk]) / (1.0 - sc.af)
     return out
 
 

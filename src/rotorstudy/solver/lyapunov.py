@@ -14,7 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .simulate import State, advance
+from .state import State
+from .stepping import advance
 
 
 @dataclass
@@ -55,7 +56,7 @@ def largest_lyapunov_exponent(system, state: State, revolutions: float, windows:
     (displacements in m, velocities in m/s over the reference spool's angular speed), with the
     consistent acceleration's tangent; it is renormalised every ``renormalise_steps`` steps, in
     the same scaled norm of ``(dq, dv)``. ``rec_dofs`` are recorded as :func:`advance` records
-    them, and each of its runs (an :class:`~.simulate.Advanced`) is handed to ``on_run``: the
+    them, and each of its runs (an :class:`~.stepping.Advanced`) is handed to ``on_run``: the
     run is part of a longer one that keeps its samples and its work.
     """
     n = system.n

@@ -22,7 +22,8 @@ from ..forces.links import (BEARING, N_PARAMS, PHASE_SOURCE, RUB, direction_tabl
                             link_phases, share_phases)
 from ..yamlio import raise_problems
 from .case import MAX_STEPS_PER_REVOLUTION, Case, CaseError, reference_problems
-from .linear_step import (_block_solve, alpha_parameters, block_inverse, block_order, column_ranges,
+from .schemes import time_scheme
+from .linear_step import (_block_solve, block_inverse, block_order, column_ranges,
                           effective_matrix, fused_history_operator, harmonic_columns, history_operator,
                           use_fused_history)
 
@@ -391,8 +392,8 @@ def set_time_step(system: System, steps_per_revolution: int, fused: bool | None 
     period = 60.0 / system.rpm
     dt = period / steps_per_revolution
     a = system.assembly
-    rho_inf = float(system.case.integration.rho_inf)
-    A = effective_matrix(a.K, system.Ct, a.M, dt, rho_inf)
+    sc = time_scheme(system.case.integration).constants(dt)
+    A = effective_matrix(a.K, system.Ct, a.M, sc)
     perm, blk_start = block_order(A)
     where = np.empty_like(perm)
     where[perm] = np.arange(len(perm))
@@ -407,7 +408,7 @@ def set_time_step(system: System, steps_per_revolution: int, fused: bool | None 
     for b in range(len(blk_start) - 1):
         s0, s1 = blk_start[b], blk_start[b + 1]
         P[s0:s1] = blk_inv[b, : s1 - s0, : s1 - s0] @ B[s0:s1]
-    h_ptr, h_idx, h_val, a_val = history_operator(K, Ct, M, A, rho_inf)
+    h_ptr, h_idx, h_val, a_val = history_operator(K, Ct, M, A, sc)
     L = system.links
 
     def moved(dofs):
@@ -416,15 +417,14 @@ def set_time_step(system: System, steps_per_revolution: int, fused: bool | None 
     exc_dofs = moved(system.exc_dofs)
     f_const = a.f_gravity[perm]
     if use_fused_history(blk_start, len(h_idx)) if fused is None else fused:
-        _, af, _, _ = alpha_parameters(rho_inf)
-        blk_hist = fused_history_operator(M, Ct, A, blk_start, rho_inf)
+        blk_hist = fused_history_operator(M, Ct, A, blk_start, sc)
         q_force = np.zeros_like(f_const)
-        _block_solve(blk_start, blk_inv, f_const / (1.0 - af), q_force)
+        _block_solve(blk_start, blk_inv, f_const / (1.0 - sc.af), q_force)
         exc_cols = harmonic_columns(blk_inv, blk_start, exc_dofs)
     else:  # the sparse form: empty arrays of the kernel's types
         blk_hist, q_force, exc_cols = np.zeros((0, 2, 1, 1)), np.zeros(0), np.zeros((0, 2, 1))
     arrays = dict(perm=perm, blk_start=blk_start, blk_inv=blk_inv, PT=np.ascontiguousarray(P.T),
-                  p_ranges=column_ranges(P, blk_start), S=np.ascontiguousarray(B.T @ P), rho_inf=rho_inf,
+                  p_ranges=column_ranges(P, blk_start), S=np.ascontiguousarray(B.T @ P), scheme=sc,
                   h_ptr=h_ptr, h_idx=h_idx, h_val=h_val, a_val=a_val, f_const=f_const,
                   blk_hist=blk_hist, q_force=q_force, exc_cols=exc_cols,
                   dof_a=moved(L.dof_a), dof_b=moved(L.dof_b), exc_dofs=exc_dofs, where=where)

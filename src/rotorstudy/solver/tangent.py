@@ -24,7 +24,7 @@ carrying its vectors factors ``I + S W`` (the Newton matrix's builder) and solve
 a replay (:func:`tangent_replay`) keeps the step's response matrix ``(I + W S)^-1`` itself, so
 that each later vector's link phase is a matrix-vector product instead of a substitution.
 
-Its readable twin is :func:`step_tangent_reference` (dense NumPy, one step at a time).
+Its readable twin is :func:`~.tangent_reference.step_tangent_reference` (dense NumPy, one step at a time).
 """
 from __future__ import annotations
 
@@ -285,7 +285,7 @@ _NO_TAPE = linearisation_tape(0, 0, 0)
 @njit(cache=True)
 def tangent_replay(q0, v0, sc, n_steps, linear0, loads0, links, trajectory, tape, tangent):
     """Advance every tangent vector over ``n_steps`` steps of a run already made from ``(q0, v0)``
-    (block order) with the scheme ``sc`` (:data:`~.generalized_alpha.Scheme`), whose link
+    (block order) with the scheme ``sc`` (:class:`~.schemes.Scheme`), whose link
     coordinates and predictors it kept (``trajectory``, :data:`~.generalized_alpha.Recording`):
     the tangent of that run, as carried along it (:func:`tangent_step`; the same numbers to
     rounding: the link phase is the step's response matrix's product, module docstring), without
@@ -320,59 +320,3 @@ def zero_loads(linear, loads):
     tangent vectors see."""
     return (linear._replace(q_force=np.zeros_like(linear.q_force)),
             loads._replace(f_const=np.zeros_like(loads.f_const), exc_amp=np.zeros_like(loads.exc_amp)))
-
-
-def step_tangent_reference(system, state, dx, steps: int = 1, newton_tol: float = 1e-13):
-    """The readable twin: the tangent of ``steps`` steps from ``state`` of the rows of
-    ``dx = (dq, dv, da)`` (k, 3n; assembly order), by dense NumPy algebra from the
-    scheme's equations, one step at a time (each primal step by :func:`~.simulate.advance` with
-    the link solve's tolerance ``newton_tol``). ``dg0`` follows from ``(dq, dv)`` at the state.
-    Returns the rows ``(dq, dv, da)`` after the steps (k, 3n). For tests: slow."""
-    from .linear_step import alpha_parameters
-    from .simulate import advance
-
-    n = system.n
-    asm = system.assembly
-    M, K, Ct, B = asm.M, asm.K, system.Ct, system.B
-    dt = system.dt
-    am, af, gamma, beta = alpha_parameters(float(system.case.integration.rho_inf))
-    cq = 1.0 / (beta * dt * dt)
-    cv = gamma / (beta * dt)
-    cm = (1.0 - am) * cq / (1.0 - af)
-    A = K + cv * Ct + cm * M
-    Ainv_B = np.linalg.solve(A, B)
-    S = B.T @ Ainv_B
-    nl = system.links.n
-
-    def jacobians(st):
-        _, km, dm, _ = system.link_state(st.q, st.v, st.angles, complete=True)
-        blk = np.zeros((2 * nl, 2 * nl))
-        dblk = np.zeros((2 * nl, 2 * nl))
-        for l in range(nl):
-            blk[2 * l:2 * l + 2, 2 * l:2 * l + 2] = km[l]
-            dblk[2 * l:2 * l + 2, 2 * l:2 * l + 2] = dm[l]
-        return blk, dblk
-
-    dx = np.atleast_2d(np.asarray(dx, float))
-    dq, dv, da = dx[:, :n].T.copy(), dx[:, n:2 * n].T.copy(), dx[:, 2 * n:].T.copy()
-    st = state.copy()
-    K0, D0 = jacobians(st)
-    dg = -K0 @ (B.T @ dq) - D0 @ (B.T @ dv)
-    for _ in range(steps):
-        advance(system, st, 1, newton_tol=newton_tol)
-        K1, D1 = jacobians(st)
-        dq_hat = dq + dt * dv + dt * dt * (0.5 - beta) * da
-        dv_hat = dv + dt * (1.0 - gamma) * da
-        du = (1.0 - am) * cq * dq_hat - am * da + af * cm * dq
-        dw = (1.0 - af) * (cv * dq_hat - dv_hat) - af * dv + af * cv * dq
-        drhs = (M @ du + Ct @ dw - af * (A @ dq) + af * (B @ dg)) / (1.0 - af)
-        dq_lin = np.linalg.solve(A, drhs)
-        dr_lin, dr_hat, drd_hat = B.T @ dq_lin, B.T @ dq_hat, B.T @ dv_hat
-        J = np.eye(2 * nl) + S @ (K1 + cv * D1)
-        dr1 = np.linalg.solve(J, dr_lin - S @ D1 @ (drd_hat - cv * dr_hat))
-        dg = -K1 @ dr1 - D1 @ (drd_hat + cv * (dr1 - dr_hat))
-        dq1 = dq_lin + Ainv_B @ dg
-        da = cq * (dq1 - dq_hat)
-        dv = dv_hat + cv * (dq1 - dq_hat)
-        dq = dq1
-    return np.hstack([dq.T, dv.T, da.T])

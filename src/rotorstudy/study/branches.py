@@ -9,7 +9,7 @@ from ..engine.kinematics import reference_spool
 from ..engine.model import load_engine
 from ..io import case_provenance, write_csv
 from ..solver import build_system, case_from_dict
-from ..solver.simulate import Record
+from ..solver.state import Record
 from .sweep import section_samples
 
 def periodic_branch(case_doc: dict, rpms, name: str = "branch", locate_tol: float = 10.0, k: int = 6,
@@ -257,9 +257,9 @@ def orbit_state_rows(branch: xr.Dataset, sweep: xr.Dataset | None = None) -> lis
     """Per speed of a branch dataset (:func:`periodic_branch`): what is there, its numbers, the
     sweep's regime label at each recorded node at that speed (its first branch), and what that
     says of the whole state: where the sweep calls the nodes periodic but the full state's
-    largest Lyapunov exponent is positive, ``periodic at the observed nodes, chaotic in the
-    full state`` (the outer rings rattling in their clearance)."""
-    from ..analysis.regimes import REGIMES
+    largest Lyapunov exponent is positive, the sweep's ``periodic_at_nodes`` in its words
+    (:data:`~rotorstudy.analysis.regimes.VERDICT_WORDS`; the outer rings rattling in their clearance)."""
+    from ..analysis.regimes import REGIMES, VERDICT_WORDS
 
     rows = []
     for i, rpm in enumerate(branch["rpm"].values):
@@ -270,7 +270,8 @@ def orbit_state_rows(branch: xr.Dataset, sweep: xr.Dataset | None = None) -> lis
         state = str(branch["state"].values[i])
         periodic_nodes = bool(labels) and all("period-" in lab for lab in labels)
         if state.startswith("chaotic"):
-            whole = "periodic at the observed nodes, chaotic in the full state" if periodic_nodes else "chaotic"
+            whole = (f"{VERDICT_WORDS['periodic_at_nodes']} (chaotic: its exponent positive)" if periodic_nodes
+                     else "chaotic")
         elif state.endswith("periodic orbit"):
             whole = "periodic"
         elif state == "diverged":
