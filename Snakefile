@@ -21,6 +21,7 @@ if not workflow.overwrite_configfiles:
 include: "workflow/rules/common.smk"
 include: "workflow/rules/modal.smk"
 include: "workflow/rules/sweeps.smk"
+include: "workflow/rules/convergence.smk"  # `snakemake -j2 convergence`: a sample of speeds at a finer step
 
 
 # the varying-compliance runs (Figs 8-9) and the SFD design study (Tables 6-7) are optional sections

@@ -135,6 +135,15 @@ conclusions:
     nlrub_r15_large: nlrub_r15_c10um
     nlrub_r10_large: nlrub_r10_c10um
 
+# Step convergence (`snakemake -j2 convergence`, not in the default target): every 8th speed of each study's
+# run-up rerun at 4x the steps per revolution from the state it started from in the study:
+# results/tables/step_convergence.csv and .md, results/figures/convergence/ (changed speeds marked).
+# every: 8, assumed (about 30 speeds a study, every regime interval of the paper sampled at least once at
+# the 150-rpm grid); factor: 4, assumed (two halvings: a second-order scheme's error falls 16-fold)
+convergence:
+  every: 8
+  factor: 4
+
 # The ensemble (`snakemake -j2 ensemble`, not in the default target): the members of config/ensemble.yaml
 # (buildable engines within Table 3, chosen for spread; rotorstudy.ensemble) and the engine file itself
 # (member `default`) each run the studies the conclusions name on a coarser grid, and the SFD study;

@@ -107,7 +107,9 @@ rule steady_states:
         sweeps=[f"{RES}/sweeps/{study}.nc" for study in STUDIES],
         code=code("steady_states"),
     output:
-        report(f"{RES}/tables/steady_states.csv", caption="../report/steady_states.rst", category="Tables"),
+        table=report(f"{RES}/tables/steady_states.csv", caption="../report/steady_states.rst", category="Tables"),
+        explanations=report(f"{RES}/tables/verdict_explanations.csv", caption="../report/steady_states.rst",
+                            category="Tables"),
     log:
         f"{RES}/logs/steady_states.log",
     benchmark:

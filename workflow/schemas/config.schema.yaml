@@ -182,6 +182,15 @@ properties:
           enum: [norub_stiff_small, norub_stiff_large, norub_soft_small, linrub_high, linrub_low, nlrub_r15_small,
                  nlrub_r10_small, nlrub_r15_large, nlrub_r10_large]
         additionalProperties: {type: string}
+  convergence:
+    description: >
+      `snakemake -j2 convergence`: every `every`-th speed of each study's first branch rerun at `factor` times
+      its steps per revolution from the state it started from in the study (rotorstudy.study.convergence)
+    type: object
+    additionalProperties: false
+    properties:
+      every: {type: integer, minimum: 1}
+      factor: {type: integer, minimum: 2, maximum: 16}
   ensemble:
     description: >
       `snakemake -j2 ensemble`: every member of the ensemble file (and the engine file itself, member

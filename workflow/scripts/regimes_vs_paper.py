@@ -2,7 +2,7 @@ from pathlib import Path
 
 import xarray as xr
 
-from rotorstudy.comparison import compare_with_paper, figure_regimes, write_comparison_markdown
+from rotorstudy.comparison import compare_with_paper, figure_regimes, verdict_count, write_comparison_markdown
 from rotorstudy.io import log_to, unsettled
 from rotorstudy.yamlio import load_yaml
 
@@ -15,5 +15,6 @@ for path, (study, spec) in zip(snakemake.input.sweeps, snakemake.params.studies.
         speeds, labels = figure_regimes(ds, f["node"], f["spool"])
         c = compare_with_paper(fig, speeds, labels, paper.get(fig, {}))
         c["unsettled"] = int(unsettled(ds.isel(branch=0)).sum())
+        c["periodic_at_nodes"] = int(verdict_count(ds.isel(branch=0), "periodic_at_nodes"))
         comparisons.append(c)
 write_comparison_markdown(sorted(comparisons, key=lambda c: c["figure"]), snakemake.output[0])

@@ -2,10 +2,12 @@ from pathlib import Path
 
 import xarray as xr
 
-from rotorstudy.comparison import write_steady_states
+from rotorstudy.comparison import write_steady_states, write_verdict_explanations
 from rotorstudy.io import log_to
 
 log_to(snakemake.log[0])
 datasets = {Path(p).stem: xr.load_dataset(p) for p in snakemake.input.sweeps}
-for row in write_steady_states(datasets, snakemake.output[0]):
+for row in write_steady_states(datasets, snakemake.output.table):
     print(row)
+rows = write_verdict_explanations(datasets, snakemake.output.explanations)
+print(f"{len(rows)} speeds not settled with every recorded node period-n: {snakemake.output.explanations}")

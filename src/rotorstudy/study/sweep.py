@@ -11,7 +11,8 @@ import time
 import numpy as np
 import xarray as xr
 
-from ..analysis.regimes import REGIMES, classify, incommensurate_peaks, lyapunov_flow, poincare_period, zero_one_test
+from ..analysis.regimes import (REGIMES, VERDICTS, classify, incommensurate_peaks, lyapunov_flow, poincare_period,
+                               refined_verdict, zero_one_test)
 from ..analysis.signals import amplitude_spectrum, peak_to_peak, poincare_section
 from ..engine.kinematics import RPM, reference_spool, spool_speeds
 from ..engine.model import load_engine
@@ -19,7 +20,10 @@ from ..io import (LEAST_STEPS, SETTLING_VARIABLES, SWEEP_VARIABLES, WORK_COUNTS,
                   sweep_variable)
 from ..solver import (SimulationError, build_system, case_from_dict, restart_state, run_operating_point,
                       section_clocks, start_state)
-from ..solver.simulate import VERDICTS, State, advance, forcing_period_revolutions, record_lengths
+from ..solver.schemes import time_scheme
+from ..solver.state import State
+from ..solver.steady_state import forcing_period_revolutions, record_lengths
+from ..solver.stepping import advance
 
 REGIME_DEFAULTS = {"rel_tol": 0.02, "floor_rel": 1e-3, "k_chaos": 0.8, "samples_per_revolution": 4}
 
@@ -288,6 +292,11 @@ class _ChunkResults:
             **{k: np.full(n, np.nan) for k in SETTLING_VARIABLES},
             **{k: np.zeros(n, dtype=np.int64) for k in WORK_COUNTS},
             LEAST_STEPS: np.full(n, -1, dtype=np.int64),
+            "local_error_estimate": np.full(n, np.nan),
+            "coordinate_residual": np.full((n, m, 2), np.nan),
+            "coordinate_statistics_residual": np.full((n, m, 2), np.nan),
+            "start_time": np.full(n, np.nan),
+            "start_max_transient_revolutions": np.full(n, np.nan),
         }
         self.sections = None  # label -> (speed, sample, node, direction)
         self.spectrum_orders = None
@@ -302,9 +311,20 @@ class _ChunkResults:
         _, record_revs = record_lengths(system)
         self.spectrum_orders = np.arange(int(SPECTRUM_MAX_ORDER * record_revs + 1e-9) + 1) / record_revs
         self.values["spectrum"] = np.full((n_speeds, len(self.spectrum_orders), self.n_nodes), np.nan)
+        for key in ("start_q", "start_v", "start_a"):  # each speed's start, to rerun it alone (study.convergence)
+            self.values[key] = np.full((n_speeds, system.n), np.nan)
+        self.values["start_angles"] = np.full((n_speeds, len(system.omegas)), np.nan)
         self.sections = {lab: np.full((n_speeds, int(record_revs * order + 1e-9) + 1, self.n_nodes, 2), np.nan)
                          for lab, (sp, order) in system.sections().items()
                          for order in [order * system.omegas[sp] / system.reference_omega]}
+
+    def keep_start(self, i: int, state, cap) -> None:
+        """Speed ``i``'s start state and its transient cap (NaN: the case's), before the run moves it."""
+        v = self.values
+        v["start_q"][i], v["start_v"][i], v["start_a"][i] = state.q, state.v, state.a
+        v["start_angles"][i] = state.angles
+        v["start_time"][i] = state.t
+        v["start_max_transient_revolutions"][i] = float("nan") if cap is None else float(cap)
 
     def store(self, i: int, system, rec, settings: dict, n_max_period: int) -> int:
         """Keep speed ``i``'s record: amplitudes, work, the steady-state test, sections, spectra,
@@ -312,6 +332,7 @@ class _ChunkResults:
         v, m = self.values, self.n_nodes
         q = rec.q.reshape(len(rec.t), m, 2)
         v["peak_to_peak"][i] = peak_to_peak(q)
+        v["local_error_estimate"][i] = local_error_share(system, rec.q, v["peak_to_peak"][i])
         v["mean"][i] = q.mean(axis=0)
         v["newton_per_step"][i] = rec.newton_per_step
         v["sfd_eps_peak"][i] = rec.eps_peak
@@ -320,6 +341,9 @@ class _ChunkResults:
         st = rec.settling
         v["verdict"][i] = VERDICTS.index(st.verdict)
         v[LEAST_STEPS][i] = st.least_steps
+        if st.coordinate_residuals is not None:  # what decided the verdict, per coordinate
+            v["coordinate_residual"][i] = st.coordinate_residuals[0].reshape(m, 2)
+            v["coordinate_statistics_residual"][i] = st.coordinate_residuals[1].reshape(m, 2)
         v["time_step"][i] = st.time_step
         for key, attr in (("settled", "settled"), ("transient_revolutions", "transient_revolutions"),
                           ("settle_residual", "residual"), ("settle_statistics_residual", "statistics_residual"),
@@ -342,7 +366,19 @@ class _ChunkResults:
                                     n_max_period)
             for key, val in ind.items():
                 v[key][i, j] = val
+        v["verdict"][i] = VERDICTS.index(refined_verdict(st.verdict, [REGIMES[int(c)] for c in v["regime_code"][i]]))
         return int(v["regime_code"][i, 0])
+
+
+def local_error_share(system, q: np.ndarray, pp: np.ndarray) -> float:
+    """The record's largest local error estimate of a step (the scheme's
+    :meth:`~rotorstudy.solver.schemes.TimeScheme.local_error`), relative to its node's
+    peak-to-peak (the larger of its x and y; ``pp`` nodes x 2): how far one step's displacement
+    is from the exact one, in shares of the motion."""
+    if len(q) < 4:
+        return float("nan")
+    est = time_scheme(system.case.integration).local_error(q).max(axis=0).reshape(pp.shape)
+    return float((est / np.maximum(pp.max(axis=1, keepdims=True), 1e-300)).max())
 
 
 def _speed_start(system, state, start, first: bool, first_max_transient: float, name: str):
@@ -392,6 +428,7 @@ def sweep_chunk(case_doc: dict, rpms, first_max_transient: float, name: str,
             print(f"{name}: {system.time_step_note()} at {rpm:g} rpm", flush=True)
         tau = decay(system)
         state, cap = _speed_start(system, state, start, i == 0, first_max_transient, name)
+        results.keep_start(i, state, cap)
         try:
             rec, state = run_operating_point(system, state, max_transient_revolutions=cap, decay_time=tau)
         except SimulationError as exc:
@@ -412,7 +449,6 @@ def sweep_chunk(case_doc: dict, rpms, first_max_transient: float, name: str,
 def sweep_dataset(case, engine, system, rpms, results: _ChunkResults, state, meta: dict) -> xr.Dataset:
     """The chunk's dataset: every variable as :data:`rotorstudy.io.SWEEP_VARIABLES` declares it,
     the final state (for the next chunk) and the provenance."""
-    nodes = results.values["peak_to_peak"].shape[1]
     ds = xr.Dataset(coords={
         "rpm": ("rpm", np.asarray(rpms, float), {"units": "rpm",
                                                  "long_name": f"{reference_spool(engine)} (reference spool) speed"}),
