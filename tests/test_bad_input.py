@@ -201,6 +201,15 @@ def test_case_naming_what_the_engine_lacks(over, key):
     assert re.search(rf"bad_case\.yaml: {key}", str(err.value)), str(err.value)
 
 
+def test_a_node_the_engine_lacks_is_refused_with_the_nodes_it_has():
+    """The example rig's nodes are 1-7, 11-13, 21 and 22: a record node 41 is refused with those,
+    not with 'nodes 1-22' (which would offer 8-10 and 14-20, which it lacks)."""
+    root = Path(__file__).resolve().parents[1] / "examples" / "rub_rig"
+    case = case_from_dict(dict(engine=str(root / "engine.yaml"), record_nodes=[4, 41]), "rig_case.yaml")
+    with pytest.raises(CaseError, match=r"rig_case\.yaml: record_nodes\[1\]: no node 41; allowed: nodes 1-7, 11-13, 21, 22"):
+        build_system(case, 6000.0)
+
+
 @pytest.mark.parametrize("rpm", [0.0, -100.0, math.nan, math.inf, 1e9])
 def test_speed_out_of_range(rpm):
     case = case_from_dict(copy.deepcopy(BASE_CASE), "bad_case.yaml")

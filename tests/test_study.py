@@ -226,7 +226,8 @@ def test_written_datasets_follow_cf_conventions(tmp_path):
                 assert nc["time"].getncattr("standard_name") == "time"
     ds = xr.load_dataset(tmp_path / "small.nc")
     assert yaml.safe_load(ds.attrs["study_config"])["sweep"]["rpm_step"] == 150.0
-    assert "state_dof" not in ds.dims and "final_q" not in ds
+    # the chunk's final state (for the next chunk) is dropped; every speed's start is kept (study.convergence)
+    assert "final_q" not in ds and ds["start_q"].dims == ("branch", "rpm", "state_dof")
 
 
 def test_a_single_spool_engine_is_labelled_by_its_own_spool(tmp_path):

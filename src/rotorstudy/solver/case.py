@@ -300,21 +300,33 @@ def reference_problems(case: Case, engine) -> list:
     for name in case.springs:
         if name not in springs:
             out.append(f"supports.springs.{name}: unknown spring; allowed: {', '.join(springs)}")
-    nodes = sorted(engine.node_z)
+    nodes = node_ranges(engine.node_z)
     spinning = ", ".join(c.name for c in engine.components if c.spool)
     for i, u in enumerate(case.unbalance):
         if u["node"] not in engine.node_z:
-            out.append(f"unbalance[{i}].node: no node {u['node']}; allowed: nodes {nodes[0]}-{nodes[-1]}")
+            out.append(f"unbalance[{i}].node: no node {u['node']}; allowed: nodes {nodes}")
         elif engine.spool_of_node(u["node"]) is None:
             out.append(f"unbalance[{i}].node: node {u['node']} is not on a spinning component; "
                        f"allowed: nodes of {spinning}")
     for i, node in enumerate(case.record_nodes):
         if node not in engine.node_z:
-            out.append(f"record_nodes[{i}]: no node {node}; allowed: nodes {nodes[0]}-{nodes[-1]}")
+            out.append(f"record_nodes[{i}]: no node {node}; allowed: nodes {nodes}")
     for i, node in enumerate((case.reduction or {}).get("keep_nodes", [])):
         if node not in engine.node_z:
-            out.append(f"reduction.keep_nodes[{i}]: no node {node}; allowed: nodes {nodes[0]}-{nodes[-1]}")
+            out.append(f"reduction.keep_nodes[{i}]: no node {node}; allowed: nodes {nodes}")
     return out
+
+
+def node_ranges(nodes) -> str:
+    """Node numbers as the runs they form: ``1-7, 11-13, 21, 22`` (a run of two is two numbers)."""
+    nums = sorted(int(n) for n in nodes)
+    runs, start = [], None
+    for k, n in enumerate(nums):
+        start = n if start is None else start
+        if k + 1 == len(nums) or nums[k + 1] != n + 1:
+            runs.append(f"{start}-{n}" if n - start >= 2 else ", ".join(str(m) for m in range(start, n + 1)))
+            start = None
+    return ", ".join(runs)
 
 
 def case_from_dict(doc: dict, filename: str = "<case>", base_dir: Path | None = None) -> Case:
