@@ -340,6 +340,8 @@ def test_a_speed_ended_early_as_chaotic_is_irregular_at_the_cap(study, rpm):
     assert st.transient_revolutions < cap / 2 and st.lyapunov_exponent > 3 * st.lyapunov_standard_error
     assert rec.work["steps"] == len(rec.t) + round(st.transient_revolutions * system.steps_per_revolution)
     assert rec.work["steps"] == st.least_steps  # the chaos test's verdict comes at its planned end
+    # what decided it, over one lag unit of the chaos test's record: a node's orbit residual above the tolerance
+    assert st.coordinate_residuals.shape == (2, 4) and st.deciding.startswith("orbit residual above the tolerance")
     rest = cap - st.transient_revolutions
     on = build_system(_study_case(study, min_transient_revolutions=rest, max_transient_revolutions=rest + 1,
                                   chaos_test_revolutions=0), rpm, like=system)

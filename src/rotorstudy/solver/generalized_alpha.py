@@ -141,7 +141,7 @@ def generalized_alpha_run(q, v, a, t0, sc, n_steps, linear, loads, links, record
     dt = sc.dt
     fused = linear.blk_hist.shape[0] > 0
     blk_start, blk_inv, bound = linear.blk_start, linear.blk_inv, links.bound
-    kinds, params, omegas, angle0 = links.kinds, links.params, links.omegas, links.angle0
+    kinds, params, omegas, angle0, eps_limit = links.kinds, links.params, links.omegas, links.angle0, links.eps_limit
     big_blocks = blk_inv.shape[1] > _BLAS_BLOCK
     am, af, gamma, beta, cq, cv, cm = sc.am, sc.af, sc.gamma, sc.beta, sc.cq, sc.cv, sc.cm
     n, m2, nl = q.shape[0], links.dof_a.shape[0], links.kinds.shape[0]
@@ -165,7 +165,7 @@ def generalized_alpha_run(q, v, a, t0, sc, n_steps, linear, loads, links, record
     _gather(v, links.dof_a, links.dof_b, rd)
     link_phases(t0, links.kinds, links.params, links.omegas, links.angle0, phase)
     eps_peak = link_forces(r, rd, phase, links.kinds, links.params, links.omegas, links.dirs, g, nw.kmat, nw.dmat)
-    if eps_peak >= links.eps_limit:
+    if eps_peak >= eps_limit:
         return SFD_CONTACT, 0, 0, eps_peak, 0, 0
     g_prev[:] = g
     if not fused:
@@ -211,7 +211,7 @@ def generalized_alpha_run(q, v, a, t0, sc, n_steps, linear, loads, links, record
         if status != OK:
             return status, step, newton_total, eps_peak, evaluations, factorizations
         update_state(q, v, a, sc, fused, links, g, g_scaled, q_lin, q_hat, v_hat, aq, rhs)
-        status = SFD_CONTACT if eps >= links.eps_limit else _guard(r, bound)
+        status = SFD_CONTACT if eps >= eps_limit else _guard(r, bound)
         if status != OK:  # stopped at the step where it happened
             return status, step + 1, newton_total, eps_peak, evaluations, factorizations
         if record.every > 0 and (step + 1) % record.every == 0:

@@ -149,7 +149,10 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
         if transient >= plan.max_transient:
             break
     s.verdict = verdict
-    if tests.tested:
+    chaos_record = not tests.tested and hist.n >= plan.lag_unit + plan.window
+    if chaos_record:  # the chaos test's record, compared over one lag unit
+        lag = plan.lag_unit
+    if tests.tested or chaos_record:
         s.coordinate_residuals = coordinate_residuals(hist.last(lag + plan.window)[0], plan.window, lag, len(nodes))
         s.deciding = deciding_coordinates(s.coordinate_residuals, dofs, tol)
     s.least_steps = plan.least_steps(verdict)
