@@ -508,3 +508,27 @@ def test_integration_options_are_typed_checked_once_and_shared_unchanged(tmp_pat
     assert s.case.integration is before and s.case.integration.newton_tol == 1e-10
     assert run.work["steps"] == 50 and set(run.work) == set(WORK_COUNTS)
     assert not hasattr(s, "run_stats")
+
+
+def test_the_stepper_and_the_steady_state_test_read_options_apart():
+    """The integration block's keys split into what the stepper reads and what the steady-state
+    test reads, each key in one of them; the step's module asks only for the first, the test's
+    modules only for the second (their sources name no option of the other)."""
+    import ast
+    import dataclasses
+
+    from rotorstudy.solver import case, operating_point, steady_state, stepping
+
+    opts = case.IntegrationOptions(newton_tol=1e-11, settle_tolerance=0.004)
+    stepper, steady = opts.stepper, opts.steady_state
+    names = [f.name for f in dataclasses.fields(case.IntegrationOptions)]
+    assert sorted(case.STEPPER_KEYS + case.STEADY_STATE_KEYS) == sorted(names)
+    assert stepper.newton_tol == 1e-11 and steady.settle_tolerance == 0.004
+    assert not hasattr(stepper, "settle_tolerance") and not hasattr(steady, "newton_tol")
+    for module, foreign in ((stepping, case.STEADY_STATE_KEYS), (steady_state, case.STEPPER_KEYS),
+                            (operating_point, case.STEPPER_KEYS)):
+        tree = ast.parse(open(module.__file__).read())
+        used = {n.attr for n in ast.walk(tree) if isinstance(n, ast.Attribute) and (
+            (isinstance(n.value, ast.Name) and n.value.id == "integ")
+            or (isinstance(n.value, ast.Attribute) and n.value.attr in ("integration", "stepper", "steady_state")))}
+        assert not used & set(foreign), (module.__name__, used & set(foreign))

@@ -434,3 +434,14 @@ def test_every_speed_not_settled_with_periodic_nodes_is_explained():
     assert rows[0]["largest_coordinate"] == "node 14 y" and rows[0]["largest_coordinate_residual"] == 0.004
     assert rows[0]["coordinates_above_tolerance"] == "node 14 y 0.004; node 5 x 0.003"
     assert rows[1]["largest_coordinate"] == "node 5 y" and rows[0]["node_regimes"] == "node 5: period-1; node 14: period-2"
+
+
+def test_a_linear_engine_is_settled_at_every_speed():
+    """The paper's engine on its linear supports without a rub: a run-up over its whole speed
+    range (every 3600 rpm) is settled at every speed, and each record is period-1 at both nodes:
+    a linear engine's forced response repeats, and the test must say so (the verdict's other way)."""
+    doc = dict(engine=str(ENGINE), speed_ratio=1.5, supports=dict(variant="linear"),
+               unbalance=[dict(node=5, value=1e-5), dict(node=14, value=2e-5)], record_nodes=[5, 14])
+    ds = sweep_chunk(doc, np.arange(6300.0, 42301.0, 3600.0), 400.0, "linear/up")
+    assert (ds["verdict"].values == VERDICTS.index("settled")).all(), ds["verdict"].values
+    assert (ds["regime_code"].values == REGIMES.index("period-1")).all()

@@ -130,6 +130,39 @@ class IntegrationOptions:
     def as_dict(self) -> dict:
         return asdict(self)
 
+    @property
+    def stepper(self) -> "StepperOptions":
+        """What the time stepping reads (:mod:`.stepping`): the step, the scheme, the Newton
+        solve and the stop rules."""
+        return StepperOptions(**{k: getattr(self, k) for k in STEPPER_KEYS})
+
+    @property
+    def steady_state(self) -> "SteadyStateOptions":
+        """What the steady-state test reads (:mod:`.steady_state`, :mod:`.operating_point`)."""
+        return SteadyStateOptions(**{k: getattr(self, k) for k in STEADY_STATE_KEYS})
+
+
+#: the keys of the ``integration`` block the stepper reads; the others are the steady-state test's
+STEPPER_KEYS = ("steps_per_revolution", "scheme", "rho_inf", "max_time_step", "newton_tol", "newton_max",
+                "sfd_eps_limit", "bound_factor")
+STEADY_STATE_KEYS = tuple(f.name for f in fields(IntegrationOptions) if f.name not in STEPPER_KEYS)
+
+
+def _view(name: str, keys: tuple, doc: str):
+    """A frozen dataclass of some of :class:`IntegrationOptions`' fields (their types and defaults)."""
+    from dataclasses import make_dataclass
+
+    own = {f.name: f for f in fields(IntegrationOptions)}
+    cls = make_dataclass(name, [(k, own[k].type, field(default=own[k].default)) for k in keys], frozen=True)
+    cls.__doc__ = doc
+    cls.__module__ = __name__
+    return cls
+
+
+StepperOptions = _view("StepperOptions", STEPPER_KEYS,
+                       "The integration options the stepper reads (``IntegrationOptions.stepper``).")
+SteadyStateOptions = _view("SteadyStateOptions", STEADY_STATE_KEYS,
+                           "The integration options the steady-state test reads (``IntegrationOptions.steady_state``).")
 
 #: the defaults of the ``integration`` block (:class:`IntegrationOptions`)
 INTEGRATION_DEFAULTS = IntegrationOptions().as_dict()

@@ -92,7 +92,7 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
         The recorded samples with their :class:`Settling`, and the final state
         (for continuation).
     """
-    integ = system.case.integration
+    integ = system.case.integration.steady_state
     tol = float(integ.settle_tolerance)
     nodes = list(system.case.record_nodes if record_nodes is None else record_nodes)
     state = start_state(system) if state is None else state
@@ -233,7 +233,7 @@ def _chaos_test(system: System, state: State, plan: _Plan, done: int, dofs: list
     record's. Returns ``(steps, Newton updates, LyapunovEstimate, chaotic)``."""
     from .lyapunov import largest_lyapunov_exponent
 
-    integ = system.case.integration
+    integ = system.case.integration.steady_state
     taken = [0, 0]
 
     def keep(run: Advanced) -> None:

@@ -158,7 +158,7 @@ def forcing_period_revolutions(system: System) -> float:
 def record_lengths(system: System) -> tuple:
     """``(window, record)`` in reference revolutions: the steady-state test's window and the
     record, both whole forcing periods (see the module docstring)."""
-    integ = system.case.integration
+    integ = system.case.integration.steady_state
     t_f = forcing_period_revolutions(system)
     unit = t_f if np.isfinite(t_f) else 1.0
     window = unit * np.ceil(float(integ.settle_window_revolutions) / unit - 1e-9)
@@ -179,7 +179,7 @@ def settling_plan(system: System, max_transient_revolutions=None, decay_time=Non
     from .linearised import decay_time as linearised_decay_time
     from .lyapunov import window_steps
 
-    integ = system.case.integration
+    integ = system.case.integration.steady_state
     n_rev = system.steps_per_revolution
     t_f = forcing_period_revolutions(system)
     window, record = record_lengths(system)

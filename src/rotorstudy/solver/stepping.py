@@ -71,7 +71,7 @@ def run_inputs(system: System, angles):
                              sa["blk_hist"], sa["q_force"])
     loads = Loads(sa["f_const"], sa["exc_dofs"], system.exc_amp, system.exc_omega, exc_phase, sa["exc_cols"])
     links = LinkTable(sa["dof_a"], sa["dof_b"], sa["PT"], sa["p_ranges"], sa["S"], L.kinds, L.params, system.omegas,
-                      angle0, L.dirs, L.bound, float(system.case.integration.sfd_eps_limit))
+                      angle0, L.dirs, L.bound, float(system.case.integration.stepper.sfd_eps_limit))
     return linear, loads, links
 
 
@@ -110,7 +110,7 @@ def advance(system: System, state: State, n_steps: int, rec_dofs=None, newton_to
         On divergence, naming the case and the speed.
     """
     sa = system.step_arrays
-    integ = system.case.integration
+    integ = system.case.integration.stepper
     rec_idx = np.zeros(0, dtype=np.int64) if rec_dofs is None else sa["where"][system.assembly.dofs.indices(rec_dofs)]
     n_rec = n_steps if rec_dofs is not None else 0
     rec_q = np.zeros((n_rec, len(rec_idx)))
