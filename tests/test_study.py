@@ -251,6 +251,39 @@ def test_a_single_spool_engine_is_labelled_by_its_own_spool(tmp_path):
     assert title.x0 >= 0 and title.x1 <= fig.bbox.width
 
 
+def test_a_four_speed_bifurcation_diagram_draws_and_names_every_speed():
+    """A 4-speed sweep with a settled, an unsettled, a periodic_at_nodes and a diverged speed: each
+    is drawn (the settled and periodic_at_nodes speeds' section points, the unsettled one's cross
+    and grey points, the diverged one's cross on the axis), every kind is in the legend with
+    markers of one size, the step-changed speed marked and named, and the legend lies outside
+    the axes (it covers no data)."""
+    from rotorstudy.analysis.regimes import REGIMES, VERDICTS
+    from rotorstudy.plots import bifurcation_figure
+    from rotorstudy.plots.sweeps import LEGEND_MARKER_SIZE, PERIODIC_AT_NODES_MARK, STEP_CHANGE_MARK, UNSETTLED_MARK
+
+    doc = dict(engine=str(DATA / "single_rotor.yaml"), unbalance=[dict(node=3, value=1e-5)], record_nodes=[3],
+               integration=dict(steps_per_revolution=64))
+    ds = sweep_chunk(doc, [3000.0, 3100.0, 3200.0, 3300.0], 200.0, "small").expand_dims(branch=["up"])
+    ds["regime_code"][:] = 0
+    ds["verdict"][0] = [VERDICTS.index(v) for v in ("settled", "unsettled", "periodic_at_nodes", "settled")]
+    ds["diverged"][0, 3] = True
+    ds["regime_code"][0, 3] = REGIMES.index("diverged")
+    fig = bifurcation_figure(ds, 3, "shaft", "small", "test", marked=[3100.0])
+    ax = fig.axes[0]
+    legend = ax.get_legend()
+    names = [t.get_text() for t in legend.get_texts()]
+    assert names == ["period-1", "diverged", "unsettled", UNSETTLED_MARK, PERIODIC_AT_NODES_MARK, STEP_CHANGE_MARK]
+    assert all(h.get_markersize() == LEGEND_MARKER_SIZE for h in legend.legend_handles)
+    drawn = {line.get_label(): line for line in ax.get_lines()}
+    assert set(np.unique(drawn["period-1"].get_xdata())) == {3000.0, 3200.0}
+    assert list(drawn["diverged"].get_xdata()) == [3300.0] and list(drawn[UNSETTLED_MARK].get_xdata()) == [3100.0]
+    assert list(drawn[PERIODIC_AT_NODES_MARK].get_xdata()) == [3200.0]
+    assert list(drawn[STEP_CHANGE_MARK].get_xdata()) == [3100.0]
+    fig.canvas.draw()
+    box, axes = legend.get_window_extent(), ax.get_window_extent()
+    assert box.y1 <= axes.y0 + 1 and box.y0 >= 0  # below the axes and inside the figure
+
+
 def test_an_unsettled_cell_of_a_parameter_map_is_not_coloured_as_a_regime():
     """A speed without a steady state at the cap has no regime: in the parameter map its cell is
     light grey (and in the legend as unsettled), not the colour of the regime its last record got."""

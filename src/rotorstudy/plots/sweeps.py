@@ -48,7 +48,7 @@ def bifurcation_figure(ds, node: int, spool: str, fig_name: str, description: st
 
     plt = _plt()
     var = "poincare_common" if section == "common" and "poincare_common" in ds else f"poincare_{spool}"
-    fig, ax = plt.subplots(figsize=(9.5, 5.2))
+    fig, ax = plt.subplots(figsize=(9.5, 6.0))
     seen = set()
     for b in ds["branch"].values:
         p = ds[var].sel(branch=b, node=node, direction="y").values * 1e6  # (rpm, sample)
@@ -101,10 +101,26 @@ def bifurcation_figure(ds, node: int, spool: str, fig_name: str, description: st
                                                              mark_label) if m in seen]
     handles, labels = ax.get_legend_handles_labels()
     by = dict(zip(labels, handles))
-    ax.legend([by[r] for r in order if r in by], [r for r in order if r in by], fontsize=7, markerscale=3,
-              loc="best", ncol=2)
+    names = [r for r in order if r in by]
+    # below the axes, never over the data; every entry's marker at one size whatever it is drawn at
+    ax.legend([legend_marker(by[r]) for r in names], names, fontsize=7, loc="upper center",
+              bbox_to_anchor=(0.5, -0.13), ncol=min(3, max(1, len(names))), frameon=False)
     fig.tight_layout()
     return fig
+
+
+#: the marker size of every legend entry, points
+LEGEND_MARKER_SIZE = 5.0
+
+
+def legend_marker(artist):
+    """A legend handle with ``artist``'s marker and colours at :data:`LEGEND_MARKER_SIZE`: a regime's
+    dots drawn at 1.6 pt and a mark's ring at 6 pt read alike in the legend."""
+    from matplotlib.lines import Line2D
+
+    return Line2D([], [], ls="none", marker=artist.get_marker(), ms=LEGEND_MARKER_SIZE,
+                  mfc=artist.get_markerfacecolor(), mec=artist.get_markeredgecolor(),
+                  mew=max(artist.get_markeredgewidth(), 0.8), color=artist.get_color())
 
 
 def response_figure(ds, study: str, description: str):
