@@ -256,7 +256,9 @@ def test_a_four_speed_bifurcation_diagram_draws_and_names_every_speed():
     is drawn (the settled and periodic_at_nodes speeds' section points, the unsettled one's cross
     and grey points, the diverged one's cross on the axis), every kind is in the legend with
     markers of one size, the step-changed speed marked and named, and the legend lies outside
-    the axes (it covers no data)."""
+    the axes (it covers no data); the one-spool title says its spool's revolution. The response
+    figure of the same sweep: a marker at every recorded speed, the unsettled one crossed, the
+    diverged one a cross on the axis, each named in the legend."""
     from rotorstudy.analysis.regimes import REGIMES, VERDICTS
     from rotorstudy.plots import bifurcation_figure
     from rotorstudy.plots.sweeps import LEGEND_MARKER_SIZE, PERIODIC_AT_NODES_MARK, STEP_CHANGE_MARK, UNSETTLED_MARK
@@ -282,6 +284,18 @@ def test_a_four_speed_bifurcation_diagram_draws_and_names_every_speed():
     fig.canvas.draw()
     box, axes = legend.get_window_extent(), ax.get_window_extent()
     assert box.y1 <= axes.y0 + 1 and box.y0 >= 0  # below the axes and inside the figure
+    # a one-spool rig's section is once per revolution of its spool, not of a "common period of the spools"
+    assert "revolution of shaft" in ax.get_title() and "spools" not in ax.get_title()
+
+    from rotorstudy.plots import response_figure
+
+    fig = response_figure(ds, "small", "test")
+    ax = fig.axes[0]
+    lines = {line.get_label(): line for line in ax.get_lines()}
+    assert lines["y"].get_marker() == "." and np.isfinite(lines["y"].get_ydata()[:3]).all()  # every record drawn
+    assert list(lines["diverged (no record)"].get_xdata()) == [3300.0]
+    assert list(lines["unsettled"].get_xdata()) == [3100.0]
+    assert {"x", "y", "unsettled", "diverged (no record)"} <= {t.get_text() for t in ax.get_legend().get_texts()}
 
 
 def test_an_unsettled_cell_of_a_parameter_map_is_not_coloured_as_a_regime():

@@ -90,7 +90,9 @@ def bifurcation_figure(ds, node: int, spool: str, fig_name: str, description: st
         seen.add(mark_label)
     ax.set_xlabel(f"{spool} speed (rpm)")
     ax.set_ylabel(f"node {node} y at the Poincare section (um)")
-    what = "common period of the spools" if var == "poincare_common" else f"revolution of {spool}"
+    one_spool = len([v for v in ds.data_vars if v.startswith("rpm_")]) == 1
+    what = ("common period of the spools" if var == "poincare_common" and not one_spool
+            else f"revolution of {spool}")
     branches = " (filled: run-up, hollow: run-down)" if len(ds["branch"]) > 1 else ""
     t_f = float(ds.attrs.get("forcing_period_revolutions", float("nan")))
     period = f"forcing period {t_f:g} {reference_spool(ds)} revolutions" if np.isfinite(t_f) else "no forcing period"
@@ -125,7 +127,9 @@ def legend_marker(artist):
 
 def response_figure(ds, study: str, description: str):
     """Peak-to-peak x and y of every recorded node against the reference spool's speed (one
-    panel per node; run-down dashed), unsettled speeds marked, diverged speeds as gaps."""
+    panel per node; run-down dashed): a marker at every speed with a record (a speed between two
+    diverged ones is drawn, not lost in a gap of the line), unsettled speeds crossed, diverged
+    speeds as red crosses on the speed axis; each kind in the legend."""
     plt = _plt()
     nodes = [int(n) for n in ds["node"].values]
     fig, axes = plt.subplots(len(nodes), 1, figsize=(9.5, 2.6 * len(nodes) + 0.8), sharex=True, squeeze=False)
@@ -136,10 +140,15 @@ def response_figure(ds, study: str, description: str):
             style = "--" if str(b) == "down" else "-"
             for d, col in (("x", "tab:blue"), ("y", "tab:red")):
                 pp = ds["peak_to_peak"].sel(branch=b, node=node, direction=d).values * 1e6
-                ax.plot(speed, pp, style, color=col, lw=1.0, label=f"{d}" + (" (run-down)" if style == "--" else ""))
+                ax.plot(speed, pp, style, marker=".", ms=3, color=col, lw=1.0,
+                        label=f"{d}" + (" (run-down)" if style == "--" else ""))
             loose = unsettled(ds.sel(branch=b))
             pp = ds["peak_to_peak"].sel(branch=b, node=node, direction="y").values * 1e6
             ax.plot(speed[loose], pp[loose], "x", color="0.4", ms=4, label="unsettled" if loose.any() else None)
+            gone = ds["diverged"].sel(branch=b).values.astype(bool) if "diverged" in ds else np.zeros(len(speed), bool)
+            if gone.any():
+                ax.plot(speed[gone], np.zeros(gone.sum()), "x", color="m", ms=6, mew=1.2, clip_on=False,
+                        transform=ax.get_xaxis_transform(), label="diverged (no record)")
         ax.set_ylabel(f"node {node}\npeak-to-peak (um)")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="upper left", ncol=4)
