@@ -14,6 +14,7 @@ from rotorstudy.linear import PAPER_TABLE3, table3_rows
 from rotorstudy.yamlio import load_yaml
 
 DATA = Path(__file__).parent / "data"
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_paper_topology(paper_engine):
@@ -60,12 +61,20 @@ def test_table3_within_one_percent(engine_path):
 
 
 def test_modal_cli_json(engine_path):
+    """--json: per mode ROSS's quantities (natural and damped frequency, damping ratio, log
+    decrement, whirl) with their units, and what the model holds (the SFDs linearised)."""
     out = subprocess.run([sys.executable, "-m", "rotorstudy.cli", "modal", str(engine_path), "--speed", "0", "--json"],
                          capture_output=True, text=True, check=True).stdout
-    freqs = json.loads(out)
-    assert freqs == sorted(freqs)
+    doc = json.loads(out)
+    freqs = [m["natural_hz"] for m in doc["modes"]]
+    assert freqs == sorted(freqs) and doc["units"]["natural_hz"] == "Hz"
+    assert "sfd2, sfd3, sfd4, sfd6" in doc["model"] and "centred" in doc["model"]
     for f, (_, paper, _) in zip(freqs, PAPER_TABLE3):
         assert abs(f / paper - 1) < 0.01
+    for m in doc["modes"]:
+        z = m["damping_ratio"]
+        assert 0 < m["damped_hz"] < m["natural_hz"] and m["damped_hz"] == pytest.approx(m["natural_hz"] * np.sqrt(1 - z * z))
+        assert m["log_dec"] == pytest.approx(2 * np.pi * z / np.sqrt(1 - z * z))
 
 
 @pytest.mark.parametrize("speed", ["0", "10000"])
@@ -77,9 +86,82 @@ def test_modal_cli_table_and_json_list_the_same_modes(engine_path, speed):
                                "-n", "3", *extra], capture_output=True, text=True, check=True).stdout
 
     rows = [line.split() for line in run().splitlines() if line.strip() and line.split()[0].isdigit()]
-    freqs = json.loads(run("--json"))
-    assert [int(r[0]) for r in rows] == [1, 2, 3] and len(freqs) == 3
-    np.testing.assert_allclose([float(r[1]) for r in rows], freqs, atol=5e-4)
+    modes = json.loads(run("--json"))["modes"]
+    assert [int(r[0]) for r in rows] == [1, 2, 3] and len(modes) == 3
+    for r, m in zip(rows, modes):
+        np.testing.assert_allclose([float(v) for v in r[1:5]],
+                                   [m["natural_hz"], m["damped_hz"], m["damping_ratio"], m["log_dec"]], atol=5e-4)
+        assert r[5] == m["whirl"]
+
+
+def _with_viscosity(paper_engine, factor):
+    e = copy.deepcopy(paper_engine)
+    for f in e.sfds:
+        f.mu *= factor
+    return assemble(e, bearings_linear=True)
+
+
+def test_the_squeeze_film_dampers_are_in_the_modal_analysis(paper_engine):
+    """The SFDs linearised about the centred ring (pi film, short bearing): no stiffness and
+    ``c = (pi / 2) mu R L^3 / C^3`` between ring and housing in x and y. At standstill (no
+    gyroscopic terms, symmetric matrices) each mode's decay rate is exactly
+    ``phi^H (C + C_sfd) phi / (2 phi^H M phi)``: the film's damping is in the eigenproblem. Ten
+    times the viscosity raises the damping ratio of a mode whose rings move (it left zeta at
+    0.00417 when the films were left out of the model); --no-sfd leaves it independent of it."""
+    from rotorstudy.engine.modal import sfd_matrices
+
+    a = _with_viscosity(paper_engine, 1.0)
+    K_sfd, C_sfd = sfd_matrices(a)
+    assert not K_sfd.any()
+    for f in paper_engine.sfds:
+        c = 0.5 * np.pi * f.mu * f.radius * f.length ** 3 / f.clearance ** 3
+        (rx, ry), (hx, hy) = a.translation_pair(f.ring), a.translation_pair(f.housing)
+        assert C_sfd[rx, rx] == pytest.approx(c) and C_sfd[ry, ry] == pytest.approx(c)
+        assert C_sfd[rx, hx] == pytest.approx(-c) and C_sfd[hy, hy] >= c and C_sfd[rx, ry] == 0
+    m = modal_analysis(a, {}, sfds=True, n_modes=12)
+    D = a.C + C_sfd
+    for j in range(12):
+        phi = m.shapes[:, j]
+        sigma = m.damping_ratio[j] * m.frequency_hz[j] * 2 * np.pi
+        assert sigma == pytest.approx(np.real(phi.conj() @ D @ phi) / (2 * np.real(phi.conj() @ a.M @ phi)), rel=1e-9)
+    share = [np.real(m.shapes[:, j].conj() @ C_sfd @ m.shapes[:, j]) / np.real(m.shapes[:, j].conj() @ D @ m.shapes[:, j])
+             for j in range(12)]
+    assert max(share) > 0.1
+    j = int(np.argmax(share))
+    zeta = [modal_analysis(_with_viscosity(paper_engine, k), {}, sfds=True).damping_ratio[j] for k in (1.0, 10.0)]
+    assert zeta[1] > zeta[0] * 1.5
+    no_sfd = [modal_analysis(_with_viscosity(paper_engine, k), {}, sfds=False).damping_ratio[j] for k in (1.0, 10.0)]
+    assert no_sfd[0] == no_sfd[1] and zeta[0] > no_sfd[0]
+
+
+def test_critical_speeds_are_crossings_of_the_modes_the_spool_drives():
+    """The example rig's Campbell diagram: its backward modes (an axisymmetric rotor: a forward
+    unbalance cannot reach them) and its casing mode (the linear model decouples it from the
+    shaft) are crossed by the 1x line but are not critical speeds; every critical speed is a
+    forward mode with shaft motion. The default top speed comes from the engine: the 1x line
+    ends above every drawn mode's standstill frequency."""
+    from rotorstudy.engine.modal import campbell, default_max_rpm
+    from rotorstudy.linear import linear_assembly
+
+    a = linear_assembly(ROOT / "examples" / "rub_rig" / "engine.yaml")
+    top = default_max_rpm(a, 8)
+    cd = campbell(a, np.linspace(0.0, top, 41), n_modes=8)
+    assert cd.critical and cd.undriven
+    assert all(c["whirl"] == "forward" and c["participation"] > 1e-2 for c in cd.critical)
+    assert all(c["participation"] < 1e-8 for c in cd.undriven)
+    assert any(c["whirl"] == "forward" for c in cd.undriven)  # the casing mode
+    assert np.all(cd.frequency_hz[0] < top / 60.0 / 1.2)
+
+
+def test_campbell_cli_writes_where_the_user_is(tmp_path):
+    """`rotorstudy campbell ENGINE` without -o writes <engine stem>_campbell.png in the current
+    folder (not the project's results/), its speed range from the engine."""
+    proc = subprocess.run([sys.executable, "-m", "rotorstudy.cli", "campbell",
+                           str(ROOT / "examples" / "rub_rig" / "engine.yaml"), "--points", "11"],
+                          capture_output=True, text=True, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "engine_campbell.png").is_file() and "critical speeds" in proc.stdout
+    assert not (tmp_path / "results").exists()
 
 
 @pytest.mark.parametrize("ratio", ["0", "-1.5", "inf"])

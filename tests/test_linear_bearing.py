@@ -209,11 +209,12 @@ def test_the_linearised_peak_to_peak_of_two_spools_is_that_of_their_sum():
     assert max(own) < both < sum(own)
 
 
-def _friswell_592(tmp_path):
+def _friswell_592(tmp_path, bearing=None):
     """Friswell, Penny, Garvey & Lees, *Dynamics of Rotating Machines* (CUP 2010), Example 5.9.2:
     a 1.5 m steel shaft of 50 mm in six Timoshenko elements, disks of 280 and 350 mm (70 mm
     wide, 50 mm bore) at 0.5 and 1 m, on two undamped anisotropic bearings (1 MN/m in x,
-    0.8 MN/m in y) at its ends. E = 211 GPa, G = 81.2 GPa, rho = 7810 kg/m^3."""
+    0.8 MN/m in y) at its ends (``bearing``: other coefficients, ROSS's names).
+    E = 211 GPa, G = 81.2 GPa, rho = 7810 kg/m^3."""
     E, G, rho = 211e9, 81.2e9, 7810.0
 
     def disk(node, od, width=0.07, bore=0.05):
@@ -222,7 +223,7 @@ def _friswell_592(tmp_path):
         return dict(node=node, mass=float(m), Ip=float(m * r2 / 2), Id=float(m * (3 * r2 + width**2) / 12),
                     source="Friswell et al. 2010, Example 5.9.2")
 
-    bearing = dict(kxx=1e6, kyy=0.8e6, kxy=0.0, kyx=0.0, cxx=0.0, cyy=0.0, cxy=0.0, cyx=0.0,
+    bearing = dict(**(bearing or dict(kxx=1e6, kyy=0.8e6, kxy=0.0, kyx=0.0, cxx=0.0, cyy=0.0, cxy=0.0, cyx=0.0)),
                    source="Friswell et al. 2010, Example 5.9.2")
     doc = dict(name="Friswell Example 5.9.2", spools=dict(shaft=dict(speed_ratio=1.0, source="one spool")),
                components=[dict(name="shaft", spool="shaft", nodes=list(range(1, 8)),
@@ -254,6 +255,32 @@ def test_a_textbook_rotor_on_anisotropic_linear_bearings(tmp_path, rpm, publishe
     np.testing.assert_allclose(modes.frequency_hz[:6] * 2 * np.pi, published_rad_s, rtol=1e-8)
     book_hz = {0.0: [13.16, 13.79, 40.51, 43.66, 108.1, 114.1], 4000.0: [13.10, 13.83, 38.14, 45.72, 92.87, 128.4]}[rpm]
     np.testing.assert_allclose(modes.frequency_hz[:6], book_hz, rtol=6e-4)
+
+
+@pytest.mark.parametrize("rpm", ["0.0", "4000.0"])
+def test_damped_modes_of_a_rotor_on_cross_coupled_bearings_match_ross(tmp_path, rpm):
+    """Held out: the textbook rotor on damped, cross-coupled bearings, against ROSS's damped
+    modal analysis (tests/data/ross_damped_reference.py wrote the reference with ROSS 2.3.0):
+    natural frequency |lambda|, damped frequency Im lambda, damping ratio and log decrement of
+    the first six lateral modes, through the CLI's rows (what `rotorstudy modal` prints), to 1e-8
+    (measured: 3e-12; the issue asked 0.05 %). The damped frequencies differ from the
+    natural ones by up to 2.7 % here: reporting omega_n alone would miss ROSS's omega_d."""
+    import json
+
+    from rotorstudy.cli import _modal_rows
+    from rotorstudy.engine import modal_analysis
+
+    ref = json.loads((DATA / "ross_damped_reference.json").read_text())
+    expect = ref["speeds"][rpm]
+    a = assemble(load_engine(_friswell_592(tmp_path, ref["bearing"])), bearings_linear=True)
+    rows = _modal_rows(modal_analysis(a, {"shaft": float(rpm) * np.pi / 30.0}), 6)
+    assert len(rows) == 6
+    np.testing.assert_allclose([r["natural_hz"] * 2 * np.pi for r in rows], expect["wn_rad_s"], rtol=1e-8)
+    np.testing.assert_allclose([r["damped_hz"] * 2 * np.pi for r in rows], expect["wd_rad_s"], rtol=1e-8)
+    np.testing.assert_allclose([r["damping_ratio"] for r in rows], expect["damping_ratio"], atol=1e-8)
+    np.testing.assert_allclose([r["log_dec"] for r in rows], expect["log_dec"], rtol=1e-7)
+    wn, wd = np.array(expect["wn_rad_s"]), np.array(expect["wd_rad_s"])
+    assert np.max(1.0 - wd / wn) > 0.02  # the check sees the difference between the two
 
 
 def test_a_run_relinearises_bearings_whose_coefficients_follow_the_speed(tmp_path):

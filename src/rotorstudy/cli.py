@@ -12,39 +12,74 @@ from pathlib import Path
 PROGRESS_EVERY_S = 10.0
 
 
+def _modal_rows(modes, n: int) -> list:
+    """The first ``n`` modes as rows, a frequency repeated by the next mode (an x/y pair at
+    standstill) listed once: ROSS's quantities (``wn = |lambda|``, ``wd = Im lambda``,
+    ``zeta = -Re lambda / |lambda|``, log decrement) in Hz, and the whirl."""
+    rows, last = [], None
+    for f, fd, z, ld, w in zip(modes.frequency_hz, modes.damped_hz, modes.damping_ratio, modes.log_dec, modes.whirl):
+        if last is not None and abs(f - last) <= 1e-7 * max(abs(f), 1.0):
+            continue
+        if len(rows) >= n:
+            break
+        last = f
+        rows.append(dict(mode=len(rows) + 1, natural_hz=float(f), damped_hz=float(fd), damping_ratio=float(z),
+                         log_dec=float(ld), whirl=w))
+    return rows
+
+
+def _sfd_statement(engine, with_sfds: bool, damped: bool) -> str:
+    if not engine.sfds:
+        return "no squeeze-film dampers"
+    names = ", ".join(s.name for s in engine.sfds)
+    if not damped:
+        return f"undamped: the squeeze-film dampers ({names}) left out with the rest of the damping"
+    if not with_sfds:
+        return f"squeeze-film dampers ({names}) left out (--no-sfd)"
+    return (f"squeeze-film dampers ({names}) linearised about the centred ring: pi-film damping "
+            "(pi/2) mu R L^3 / C^3, no stiffness")
+
+
 def _cmd_modal(args) -> int:
     from .engine import assemble, load_engine, modal_analysis, spool_speeds
+    from .engine.kinematics import reference_spool
 
     engine = load_engine(args.engine)
     asm = assemble(engine, bearings_linear=True)
-    modes = modal_analysis(asm, spool_speeds(engine, args.speed, args.ratio), damped=not args.undamped)
+    damped, with_sfds = not args.undamped, not args.no_sfd
+    modes = modal_analysis(asm, spool_speeds(engine, args.speed, args.ratio), damped=damped, sfds=with_sfds)
+    rows = _modal_rows(modes, args.n)
+    model = (f"linear model at {reference_spool(engine)} {args.speed:g} rpm, bearings as linear springs; "
+             + _sfd_statement(engine, with_sfds, damped))
     if args.json:
-        print(json.dumps([round(float(f), 6) for f in modes.distinct()[: args.n]]))
+        print(json.dumps(dict(engine=engine.name, model=model, units=dict(natural_hz="Hz", damped_hz="Hz",
+                                                                          damping_ratio="1", log_dec="1"),
+                              modes=[{k: (round(v, 9) if isinstance(v, float) else v) for k, v in r.items()}
+                                     for r in rows])))
         return 0
-    from .engine.kinematics import reference_spool
-
-    print(f"# {engine.name}: linear model at {reference_spool(engine)} {args.speed:g} rpm")
-    print(f"{'mode':>4} {'f_n (Hz)':>12} {'f_d (Hz)':>12} {'zeta':>9}  whirl")
-    shown, last = 0, None
-    for f, fd, z, w in zip(modes.frequency_hz, modes.damped_hz, modes.damping_ratio, modes.whirl):
-        if last is not None and abs(f - last) <= 1e-7 * max(abs(f), 1.0):
-            continue  # the same frequency as the row before (an x/y pair at standstill): one mode, as --json
-        if shown >= args.n:
-            break
-        shown, last = shown + 1, f
-        print(f"{shown:>4} {f:12.3f} {fd:12.3f} {z:9.5f}  {w}")
+    print(f"# {engine.name}: {model}")
+    print(f"{'mode':>4} {'f_n (Hz)':>12} {'f_d (Hz)':>12} {'zeta':>9} {'log dec':>9}  whirl")
+    for r in rows:
+        print(f"{r['mode']:>4} {r['natural_hz']:12.3f} {r['damped_hz']:12.3f} {r['damping_ratio']:9.5f} "
+              f"{r['log_dec']:9.5f}  {r['whirl']}")
     return 0
 
 
 def _cmd_campbell(args) -> int:
+    from .engine import load_engine
     from .linear import plot_campbell
 
-    check_output(args.output, [args.engine])
-    crit = plot_campbell(args.engine, args.output, rpm_max=args.max_rpm, n=args.points, speed_ratio=args.ratio)
-    print(f"wrote {args.output}")
-    print(f"{'spool':>8} {'mode':>4} {'ref. rpm':>11} {'spool rpm':>10} {'Hz':>8}  whirl")
+    output = args.output or f"{Path(args.engine).stem}_campbell.png"
+    check_output(output, [args.engine])
+    crit = plot_campbell(args.engine, output, rpm_max=args.max_rpm, n=args.points, n_modes=args.n,
+                         speed_ratio=args.ratio, sfds=not args.no_sfd)
+    print(f"wrote {output}")
+    print(f"# {_sfd_statement(load_engine(args.engine), not args.no_sfd, True)}; critical speeds: crossings of "
+          "each spool's 1x line with a mode its unbalance drives")
+    print(f"{'spool':>8} {'mode':>4} {'ref. rpm':>11} {'spool rpm':>10} {'Hz':>8} {'zeta':>8}  whirl")
     for c in crit:
-        print(f"{c['spool']:>8} {c['mode']:>4} {c['rpm']:11.0f} {c['spool_rpm']:10.0f} {c['frequency_hz']:8.2f}  {c['whirl']}")
+        print(f"{c['spool']:>8} {c['mode']:>4} {c['rpm']:11.0f} {c['spool_rpm']:10.0f} {c['frequency_hz']:8.2f} "
+              f"{c['damping_ratio']:8.4f}  {c['whirl']}")
     return 0
 
 
@@ -410,17 +445,27 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("engine", help="engine YAML file (format: config/README.md)")
     m.add_argument("--speed", type=float, default=0.0, help="reference spool (speed ratio 1) speed, rpm")
     m.add_argument("--ratio", type=positive_float, default=None, help="speed ratio omega1/omega2 (default: engine file)")
-    m.add_argument("--json", action="store_true", help="print a JSON list of natural frequencies (Hz), lowest first")
-    m.add_argument("--undamped", action="store_true", help="leave out the damping matrix")
+    m.add_argument("--json", action="store_true",
+                   help="print the modes as JSON: natural and damped frequency (Hz), damping ratio, log decrement, "
+                        "whirl, lowest first")
+    m.add_argument("--undamped", action="store_true", help="leave out the damping matrix (and the SFDs)")
+    m.add_argument("--no-sfd", action="store_true",
+                   help="leave out the squeeze-film dampers (default: linearised about the centred ring)")
     m.add_argument("-n", type=positive_int, default=10,
                    help="how many modes (distinct frequencies; at standstill an x/y pair is one), in both outputs")
     m.set_defaults(func=_cmd_modal)
 
     c = sub.add_parser("campbell", help="Campbell diagram and critical speeds")
     c.add_argument("engine", help="engine YAML file (format: config/README.md)")
-    c.add_argument("-o", "--output", default="results/figures/campbell.png", help="PNG file of the diagram")
-    c.add_argument("--max-rpm", type=float, default=42300.0, help="top of the speed axis (reference spool), rpm")
-    c.add_argument("--points", type=int, default=61, help="speeds computed from 0 to --max-rpm")
+    c.add_argument("-o", "--output", default=None,
+                   help="PNG file of the diagram (default: <engine file's stem>_campbell.png here)")
+    c.add_argument("--max-rpm", type=positive_float, default=None,
+                   help="top of the speed axis (reference spool), rpm (default: where the slowest spool's 1x line "
+                        "reaches 1.25 times the highest mode drawn)")
+    c.add_argument("--points", type=positive_int, default=61, help="speeds computed from 0 to --max-rpm")
+    c.add_argument("-n", type=positive_int, default=8, help="how many modes to follow (frequency order at each speed)")
+    c.add_argument("--no-sfd", action="store_true",
+                   help="leave out the squeeze-film dampers (default: linearised about the centred ring)")
     c.add_argument("--ratio", type=positive_float, default=None, help="speed ratio omega1/omega2 (default: engine file)")
     c.set_defaults(func=_cmd_campbell)
 

@@ -6,7 +6,7 @@ import numpy as np
 
 from .engine import assemble, campbell, load_engine, modal_analysis, spool_speeds
 from .engine.kinematics import reference_spool
-from .engine.modal import RPM
+from .engine.modal import RPM, default_max_rpm
 from .io import write_csv
 from .plots import save
 
@@ -82,17 +82,22 @@ def plot_mode_shapes(engine_path, out_png, n_modes: int = 3) -> None:
     save(fig, out_png)
 
 
-def plot_campbell(engine_path, out_png, rpm_max: float = 42300.0, n: int = 61, n_modes: int = 8,
-                  speed_ratio: float | None = None) -> list:
-    """Campbell diagram of the linear model over the paper's speed range; returns the critical speeds."""
+def plot_campbell(engine_path, out_png, rpm_max: float | None = None, n: int = 61, n_modes: int = 8,
+                  speed_ratio: float | None = None, sfds: bool = False) -> list:
+    """Campbell diagram of the linear model (bearings as their linear springs; ``sfds``: the
+    squeeze-film dampers linearised about the centred ring) from standstill to ``rpm_max``
+    (default: :func:`~rotorstudy.engine.modal.default_max_rpm`); returns the critical speeds
+    (crossings with modes the spool drives; the others are drawn as open circles)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     asm = linear_assembly(engine_path)
+    if rpm_max is None:
+        rpm_max = default_max_rpm(asm, n_modes, speed_ratio)
     rpm = np.linspace(0.0, rpm_max, n)
-    cd = campbell(asm, rpm, n_modes=n_modes, speed_ratio=speed_ratio)
+    cd = campbell(asm, rpm, n_modes=n_modes, speed_ratio=speed_ratio, sfds=sfds)
     fig, ax = plt.subplots(figsize=(8, 5.5))
     for k in range(n_modes):
         fw = np.array([w == "forward" for w in cd.whirl[:, k]])
@@ -102,15 +107,19 @@ def plot_campbell(engine_path, out_png, rpm_max: float = 42300.0, n: int = 61, n
     engine = asm.engine
     for s, om in spool_speeds(engine, 1.0, speed_ratio).items():
         ax.plot(rpm, rpm * om / RPM / 60.0, lw=1.5, ls="--", label=f"1x {s}")
-    for c in cd.critical:
-        ax.plot([c["rpm"]], [c["frequency_hz"]], "kx")
+    for rows, style, label in ((cd.critical, dict(marker="x", color="k", ls="none", ms=7),
+                                "critical speed (a mode the spool's unbalance drives)"),
+                               (cd.undriven, dict(marker="o", mfc="none", mec="0.45", ls="none", ms=7),
+                                "crossing of a mode the spool does not drive")):
+        if rows:
+            ax.plot([c["rpm"] for c in rows], [c["frequency_hz"] for c in rows], label=label, **style)
     ax.plot([], [], "o", color="tab:red", ms=3, label="forward whirl")
     ax.plot([], [], "o", color="tab:blue", ms=3, label="backward whirl")
     ax.set_xlabel(f"{reference_spool(engine)} (reference spool) speed (rpm)")
     ax.set_ylabel("natural frequency (Hz)")
     ax.set_ylim(0, 1.1 * cd.frequency_hz.max())
-    ax.set_title("Campbell diagram, linear model (x: critical speeds)")
-    ax.legend(fontsize=8)
+    ax.set_title("Campbell diagram, linear model" + (" with the SFDs linearised (centred)" if sfds else ""))
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2)
     ax.grid(alpha=0.3)
     fig.tight_layout()
     save(fig, out_png)
@@ -118,5 +127,8 @@ def plot_campbell(engine_path, out_png, rpm_max: float = 42300.0, n: int = 61, n
 
 
 def write_critical_speeds(critical: list, path) -> None:
-    write_csv(path, critical, ["spool", "mode", "rpm", "spool_rpm", "frequency_hz", "whirl"],
-              ["critical speeds of the linear model: 1x line of each spool crossing a mode (Campbell)"])
+    write_csv(path, critical, ["spool", "mode", "rpm", "spool_rpm", "frequency_hz", "whirl", "damping_ratio",
+                               "participation"],
+              ["critical speeds of the linear model: 1x line of each spool crossing a mode it drives (Campbell);",
+               "participation: the mode's share of a forward load on the spool's nodes, relative to the most-driven",
+               "mode's (crossings below 1e-4 are not critical speeds and are left out)"])
