@@ -26,6 +26,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 from rotorstudy.analysis.regimes import REGIMES  # noqa: E402
 from rotorstudy.comparison import regime_class  # noqa: E402
 from run import cpu_model, write_json  # noqa: E402
+from rotorstudy.io import read_dataset
 
 
 def compare_sweeps(a: xr.Dataset, b: xr.Dataset) -> dict:
@@ -66,7 +67,7 @@ def main():
         other = args.b / "sweeps" / path.name
         if not other.exists():
             continue
-        r = compare_sweeps(xr.load_dataset(path), xr.load_dataset(other))
+        r = compare_sweeps(read_dataset(path), read_dataset(other))
         s = summary(r["ptp_differences"])
         rows.append(dict(study=path.stem, **{k: v for k, v in r.items() if k != "ptp_differences"}, **s))
         pairs, same, errs = pairs + r["pairs"], same + r["same_class"], errs + r["ptp_differences"]

@@ -23,9 +23,8 @@ import numpy as np
 
 def bound_rows(results: Path) -> tuple:
     """``(by_verdict, by_study)``: rows of speeds, steps and least steps (millions)."""
-    import xarray as xr
-
     from rotorstudy.analysis.regimes import VERDICTS
+    from rotorstudy.io import read_dataset
 
     files = sorted((results / "sweeps").glob("*.nc"))
     if not files:
@@ -33,7 +32,7 @@ def bound_rows(results: Path) -> tuple:
     verdicts = {v: [0, 0, 0] for v in VERDICTS}
     studies = []
     for f in files:
-        with xr.open_dataset(f) as ds:
+        with read_dataset(f) as ds:
             if "least_steps" not in ds:
                 raise SystemExit(f"{f}: no variable least_steps (a study from before it was recorded); run it again")
             ok = ~ds["diverged"].values.astype(bool).ravel()

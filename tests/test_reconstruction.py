@@ -141,12 +141,11 @@ def test_a_small_search_is_reproducible_and_keeps_every_design(tmp_path, engine_
     np.testing.assert_allclose(ds["score"].values, [d.score for d in a.designs])
     # the record read back (rotorstudy reconstruct --analyse) is the same record
     path = tmp_path / "search.nc"
-    ds.to_netcdf(path)
-    import xarray as xr
-
+    from rotorstudy.io import read_dataset, write_netcdf
     from rotorstudy.reconstruction import SearchResult
-    with xr.open_dataset(path) as stored:
-        back = SearchResult.from_dataset(stored.load(), space)
+
+    write_netcdf(ds, path)
+    back = SearchResult.from_dataset(read_dataset(path), space)
     for d, e in zip(back.designs, a.designs):
         assert d.factors == pytest.approx(e.factors, rel=1e-15)
     assert [d.score for d in back.designs] == [d.score for d in a.designs]

@@ -4,6 +4,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from rotorstudy.io import read_dataset
+
 from rotorstudy.comparison import parameter_map_rows, steady_state_rows
 from rotorstudy.analysis.resonance import resonance_peak
 from rotorstudy.study.config import all_studies, chunk_speeds, map_studies, speed_grid
@@ -191,10 +193,12 @@ def test_a_sweep_dataset_is_what_its_declarations_say():
 
 
 def test_written_datasets_follow_cf_conventions(tmp_path):
-    """What compliance-checker (CF-1.11) asked of the netCDF files, as assertions: Conventions,
-    title and history; no fill value on a coordinate; every dimension with a coordinate and every
-    coordinate with a long name; time with its standard name; every data variable with units or
-    flag meanings (or a long name for a plain flag); a gathered sweep stores its study config."""
+    """A sweep chunk, a gathered sweep and an operating point pass compliance-checker's cf:1.11
+    test (no error, no warning, no crash); beyond CF: Conventions, title and history, every
+    variable with a long name, and what rotorstudy reads back (:func:`rotorstudy.io.read_dataset`)
+    is what it wrote: time in seconds first among its dimensions, the labelled dimensions'
+    labels; a gathered sweep stores its study config."""
+    from cf_check import assert_cf_clean
     import netCDF4
     import yaml
 
@@ -223,8 +227,16 @@ def test_written_datasets_follow_cf_conventions(tmp_path):
                 if vname not in nc.dimensions and var.dtype.kind == "f":
                     assert "units" in attrs or "flag_meanings" in attrs, (name, vname)
             if "time" in nc.variables:
-                assert nc["time"].getncattr("standard_name") == "time"
-    ds = xr.load_dataset(tmp_path / "small.nc")
+                assert nc["time"].getncattr("units").startswith("seconds since ")
+                assert nc["displacement"].dimensions[-1] == "time"  # CF's T, Z, Y, X order
+    assert_cf_clean(*(tmp_path / name for name in ("up_chunk0.nc", "small.nc", "point.nc")))
+    back = read_dataset(tmp_path / "point.nc")
+    for name in ("displacement", "velocity", "peak_to_peak", "time", "direction", "node"):
+        xr.testing.assert_equal(back[name], point[name])
+    assert back["time"].attrs["units"] == "s" and list(back["direction"].values) == ["x", "y"]
+    ds = read_dataset(tmp_path / "small.nc")
+    assert list(ds["branch"].values) == ["up"] and ds["diverged"].dtype == bool
+    assert ds["diverged"].attrs["flag_meanings"] == "finished diverged"
     assert yaml.safe_load(ds.attrs["study_config"])["sweep"]["rpm_step"] == 150.0
     # the chunk's final state (for the next chunk) is dropped; every speed's start is kept (study.convergence)
     assert "final_q" not in ds and ds["start_q"].dims == ("branch", "rpm", "state_dof")

@@ -4,7 +4,8 @@ import sys
 from pathlib import Path
 
 import pytest
-import xarray as xr
+
+from rotorstudy.io import read_dataset
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
@@ -105,13 +106,18 @@ def test_tiny_study_end_to_end(tiny_run):
               "figures/fig08.png", "figures/fig09.png", "figures/fig10a.png", "figures/fig11a.png",
               "figures/fig16a.png", "figures/fig12a.png", "figures/fig13a.png", "sweeps/norub.nc", "sweeps/rub.nc"]:
         assert (res / f).stat().st_size > 0, f
-    ds = xr.load_dataset(res / "sweeps" / "rub.nc")
+    ds = read_dataset(res / "sweeps" / "rub.nc")
     assert list(ds["rpm"].values) == [20000.0, 23000.0, 26000.0]
     assert ds["peak_to_peak"].attrs["units"] == "m"
     assert "rotorstudy_version" in ds.attrs and "case_yaml" in ds.attrs
     assert (res / "logs" / "sweep_chunk" / "rub" / "up_chunk0.log").exists()
     assert ds["regime_code"].attrs["flag_meanings"].split()[0] == "period-1"
     assert set(ds["regime_code"].values.ravel()) <= set(range(11))
+    # one file of each kind the default target writes passes compliance-checker's cf:1.11 test
+    from cf_check import assert_cf_clean
+
+    assert_cf_clean(res / "sweeps" / "rub.nc", res / "sweeps" / "rub" / "up_chunk0.nc", res / "vc" / "vc.nc",
+                    res / "sfd" / "rotor1" / "resonance.nc", res / "sfd" / "rotor1" / "paper" / "a0.nc")
 
 
 def test_the_tiny_study_measures_the_papers_conclusions(tiny_run):
@@ -144,7 +150,7 @@ def test_a_tiny_ensemble_end_to_end(tiny_run, tmp_path):
     ens = tiny_run / "results" / "ensemble"
     assert (ens / "m1" / "engine.yaml").read_text().startswith("# ensemble member m1")
     for member in ("default", "m1"):
-        ds = xr.load_dataset(ens / member / "sweeps" / "rub.nc")
+        ds = read_dataset(ens / member / "sweeps" / "rub.nc")
         assert list(ds["rpm"].values) == [20000.0, 26000.0]  # the ensemble's coarse grid
         assert ds.attrs["engine_file"].endswith("m1/engine.yaml" if member == "m1" else "config/engine.yaml")
         for table in ("tables/table3.csv", "tables/conclusions.csv", "sfd/rotor1/table.csv"):
@@ -302,7 +308,7 @@ def test_run_up_and_run_down_branches(tmp_path):
     proc = smk("-j2", "--configfile", str(cfg), "--directory", str(tmp_path),
                "results/figures/fig10a.png", "results/tables/regimes_fig10a.csv")
     assert proc.returncode == 0, proc.stderr[-3000:]
-    ds = xr.load_dataset(tmp_path / "results" / "sweeps" / "norub.nc")
+    ds = read_dataset(tmp_path / "results" / "sweeps" / "norub.nc")
     assert list(ds["branch"].values) == ["up", "down"]
     assert list(ds["rpm"].values) == [20000.0, 23000.0, 26000.0]
     table = (tmp_path / "results" / "tables" / "regimes_fig10a.csv").read_text()
@@ -344,7 +350,7 @@ def test_killed_study_resumes_with_the_same_command(tiny_run, tmp_path):
     assert resumed.returncode == 0, resumed.stderr[-3000:]
     ref, new = tiny_run / "results", tmp_path / "results"
     for f in sorted(ref.glob("sweeps/*.nc")):
-        a, b = xr.load_dataset(f), xr.load_dataset(new / f.relative_to(ref))
+        a, b = read_dataset(f), read_dataset(new / f.relative_to(ref))
         assert set(a.data_vars) == set(b.data_vars)
         for v in a.data_vars:
             assert a[v].equals(b[v]), f"{f.name}: {v}"
@@ -395,7 +401,7 @@ def test_example_engine_and_study(tmp_path):
     # the work against the least its steady-state test allows, per speed and summed per study
     for r in rows.values():
         assert 0 < int(r["least_steps"]) <= int(r["steps"]), r
-    ds = xr.load_dataset(res / "sweeps" / "rub.nc")
+    ds = read_dataset(res / "sweeps" / "rub.nc")
     assert ((0 < ds["least_steps"]) & (ds["least_steps"] <= ds["steps"])).all()
     assert int(ds["least_steps"].sum()) == int(rows["rub"]["least_steps"])
     assert list(ds["node"].values) == [4, 1]
@@ -409,7 +415,7 @@ def test_the_example_case_file_runs_one_operating_point(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "rotorstudy.cli", "run", str(ROOT / "examples" / "rub_rig" / "case.yaml"),
                            "--speed", "9000", "-o", str(out)], capture_output=True, text=True, cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr[-3000:]
-    ds = xr.load_dataset(out)
+    ds = read_dataset(out)
     assert ds.attrs["settling_verdict"] == "settled" and "rub_rig" in ds.attrs["engine_file"]
     assert ds["displacement"].attrs["units"] == "m"
 
@@ -425,10 +431,13 @@ def test_periodic_branches_target(tiny_run, tmp_path):
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert "sweep_chunk" not in proc.stdout + proc.stderr
     res = tiny_run / "results"
-    ds = xr.load_dataset(res / "orbits" / "linrub.nc")
+    ds = read_dataset(res / "orbits" / "linrub.nc")
     assert list(ds["rpm"].values) == [20000.0, 23000.0, 26000.0]
     assert ds["converged"].values.tolist() == [1, 1, 1]
     assert ds["multiplier_modulus"].attrs["units"] == "1"
+    from cf_check import assert_cf_clean
+
+    assert_cf_clean(res / "orbits" / "linrub.nc")
     assert "orbits converged" in (res / "tables" / "bifurcations_linrub.csv").read_text()
     states = list(csv.DictReader(l for l in open(res / "tables" / "orbit_states_linrub.csv") if not l.startswith("#")))
     assert [r["state"] for r in states] == ["stable periodic orbit"] * 3 and all(r["full_state"] == "periodic" for r in states)

@@ -189,10 +189,9 @@ def _cmd_reconstruct(args) -> int:
     if args.choose is not None and not args.analyse:
         raise CommandLineError("--choose: give --analyse RECORD (the members come from a search's record)")
     if args.analyse:
-        import xarray as xr
+        from .io import read_dataset
 
-        with xr.open_dataset(args.analyse) as stored:
-            ds = stored.load()
+        ds = read_dataset(args.analyse)
         res = SearchResult.from_dataset(ds, space)
         print(f"rotorstudy reconstruct: the record {args.analyse} ({len(res.designs)} designs), analysed again",
               flush=True)
@@ -419,11 +418,10 @@ def _cmd_branch(args) -> int:
 
 
 def _cmd_plot(args) -> int:
-    import xarray as xr
-
+    from .io import read_dataset
     from .plots import operating_point_figure, save
 
-    ds = xr.load_dataset(args.result)
+    ds = read_dataset(args.result)
     out_dir = Path(args.output or Path(args.result).with_suffix(""))
     nodes = args.nodes or [int(n) for n in ds["node"].values]
     for node in nodes:

@@ -325,7 +325,7 @@ def gather_sweep(paths_by_branch: dict, study_config: dict | None = None) -> xr.
     per_branch = []
     messages = []
     for branch, paths in paths_by_branch.items():
-        parts = [xr.load_dataset(p) for p in paths]
+        parts = [read_dataset(p) for p in paths]
         parts = [without_final_state(d) for d in parts]
         messages += [m for d in parts for m in d.attrs.get("divergence_messages", "").split("\n") if m]
         per_branch.append(xr.concat(parts, dim="rpm", combine_attrs="override").sortby("rpm"))
@@ -357,9 +357,27 @@ COORDINATE_NAMES = {
 }
 
 
+#: the nominal date the simulated time counts from (CF asks a time coordinate for ``<unit> since
+#: <date>``; a simulation has no calendar date: this date stands for the start of the run)
+TIME_EPOCH = "1970-01-01 00:00:00"
+TIME_UNITS = f"seconds since {TIME_EPOCH}"
+#: the meanings of the 0/1 flag variables rotorstudy writes (CF: a flag says what its values mean)
+FLAG_MEANINGS = {
+    "diverged": "finished diverged", "converged": "not_converged converged", "stable": "unstable stable",
+    "restarted": "from_the_branch from_the_settled_integration",
+}
+#: the attribute that marks a dimension whose labels (strings in memory) are written as flag values
+LABELS_ATTR = "labels_are_flag_meanings"
+
+
 def cf_dataset(ds: xr.Dataset) -> xr.Dataset:
-    """``ds`` as CF-1.11 asks: every dimension with a coordinate (an index where it has none),
-    every coordinate with a long name, ``time`` with its standard name."""
+    """``ds`` as CF-1.11 asks (compliance-checker's cf:1.11 test: no error): every dimension with
+    a coordinate (an index where it has none) and every coordinate with a long name; an index
+    or node-number coordinate with units ``1``; a string-labelled dimension (``branch``,
+    ``direction``) as integer flag values with the labels as its ``flag_meanings``; a 0/1 flag
+    with its flag values and meanings; ``time`` as ``seconds since`` the start of the run
+    (:data:`TIME_UNITS`) and last among its variables' dimensions (CF's T, Z, Y, X order, other
+    dimensions to the left). :func:`read_dataset` undoes what is not CF's alone."""
     ds = ds.copy()
     for dim in ds.dims:
         if dim not in ds.coords:
@@ -370,10 +388,50 @@ def cf_dataset(ds: xr.Dataset) -> xr.Dataset:
             label = COORDINATE_NAMES.get(name) or (f"time of the Poincare sample ({name[len('poincare_time_'):]})"
                                                    if name.startswith("poincare_time_") else name.replace("_", " "))
             ds[name].attrs["long_name"] = label
+    for dim in list(ds.dims):
+        coord = ds[dim]
+        if coord.dtype.kind in "USO":
+            labels = [str(v) for v in coord.values]
+            attrs = dict(coord.attrs, flag_values=np.arange(len(labels), dtype=np.int32),
+                         flag_meanings=" ".join(labels), **{LABELS_ATTR: 1})
+            ds = ds.assign_coords({dim: (dim, np.arange(len(labels), dtype=np.int32), attrs)})
+        elif coord.dtype.kind in "iu" and "units" not in coord.attrs:
+            ds[dim].attrs["units"] = "1"
+    for name, var in ds.data_vars.items():
+        if var.dtype in (np.int8, np.bool_) and "units" not in var.attrs and "flag_meanings" not in var.attrs:
+            var.attrs["flag_values"] = np.array([0, 1], dtype=np.int8)
+            var.attrs["flag_meanings"] = FLAG_MEANINGS.get(name, "no yes")
     if "time" in ds.coords:
-        ds["time"].attrs.setdefault("standard_name", "time")
-        ds["time"].attrs.setdefault("units", "s")
+        ds["time"].attrs.update(standard_name="time", units=TIME_UNITS, calendar="standard",
+                                units_metadata="leap_seconds: none",
+                                comment="simulated time; its date stands for the start of the run")
+        ds = ds.transpose(..., "time")
     return ds
+
+
+def decoded(ds: xr.Dataset) -> xr.Dataset:
+    """A dataset as read from a rotorstudy netCDF file, as rotorstudy made it in memory: labelled
+    dimensions back to their string labels, ``time`` in plain seconds and first among its
+    variables' dimensions (the inverse of the parts of :func:`cf_dataset` that are CF's alone)."""
+    for dim in list(ds.dims):
+        attrs = ds[dim].attrs if dim in ds.coords else {}
+        if attrs.get(LABELS_ATTR):
+            labels = np.array(str(attrs["flag_meanings"]).split())
+            rest = {k: v for k, v in attrs.items() if k not in ("flag_values", "flag_meanings", LABELS_ATTR)}
+            ds = ds.assign_coords({dim: (dim, labels[np.asarray(ds[dim].values, int)], rest)})
+    if "time" in ds.coords and str(ds["time"].attrs.get("units", "")).startswith("seconds since"):
+        ds["time"].attrs.update(units="s")
+        for key in ("calendar", "units_metadata", "comment"):
+            ds["time"].attrs.pop(key, None)
+        ds = ds.transpose("time", ...)
+    return ds
+
+
+def read_dataset(path) -> xr.Dataset:
+    """A rotorstudy netCDF file, loaded whole, as rotorstudy wrote it (:func:`decoded`): the one
+    reader of the project's results (plain ``xarray.load_dataset`` would turn its time into
+    dates and its labelled dimensions into numbers)."""
+    return decoded(xr.load_dataset(path, decode_times=False))
 
 
 def write_netcdf(ds: xr.Dataset, path) -> None:

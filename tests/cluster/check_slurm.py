@@ -4,7 +4,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import xarray as xr
+from rotorstudy.io import read_dataset
 
 ROOT = Path(__file__).resolve().parents[2]
 TINY = ROOT / "tests" / "data" / "config_tiny.yaml"
@@ -24,8 +24,8 @@ assert p.returncode == 0, p.stderr[-3000:]
 p = smk(slurm, *slurm_args)
 assert p.returncode == 0, p.stderr[-5000:]
 for study in ("norub", "rub"):
-    a = xr.load_dataset(local / "results" / "sweeps" / f"{study}.nc")
-    b = xr.load_dataset(slurm / "results" / "sweeps" / f"{study}.nc")
+    a = read_dataset(local / "results" / "sweeps" / f"{study}.nc")
+    b = read_dataset(slurm / "results" / "sweeps" / f"{study}.nc")
     for var in ("peak_to_peak", "poincare_common", "regime_code"):
         np.testing.assert_array_equal(a[var].values, b[var].values)
 print("SLURM and local gathered datasets are equal")
@@ -47,8 +47,8 @@ assert p.returncode == 0, p.stderr[-3000:]
 p = smk_ensemble(slurm, "ensemble", *slurm_args)
 assert p.returncode == 0, p.stderr[-5000:]
 for member in ("default", "m1"):
-    a = xr.load_dataset(local / "results" / "ensemble" / member / "sweeps" / "rub.nc")
-    b = xr.load_dataset(slurm / "results" / "ensemble" / member / "sweeps" / "rub.nc")
+    a = read_dataset(local / "results" / "ensemble" / member / "sweeps" / "rub.nc")
+    b = read_dataset(slurm / "results" / "ensemble" / member / "sweeps" / "rub.nc")
     np.testing.assert_array_equal(a["peak_to_peak"].values, b["peak_to_peak"].values)
 assert (slurm / "results" / "ensemble" / "tables" / "ensemble_conclusions.csv").stat().st_size > 0
 print("the tiny ensemble through SLURM equals the local one")

@@ -2,12 +2,12 @@ import time
 
 import xarray as xr
 
-from rotorstudy.io import log_to, write_netcdf
+from rotorstudy.io import log_to, read_dataset, write_netcdf
 from rotorstudy.study.convergence import ConvergenceOptions, rerun_speed, sample_speeds
 
 log_to(snakemake.log[0])
 options = ConvergenceOptions.from_mapping(snakemake.params.options)
-coarse = xr.load_dataset(snakemake.input.sweep)
+coarse = read_dataset(snakemake.input.sweep)
 speeds = sample_speeds(coarse, options)
 print(f"{snakemake.wildcards.study}: {len(speeds)} speeds at {options.factor}x the steps per revolution", flush=True)
 parts = []

@@ -1,12 +1,10 @@
-import xarray as xr
-
 from rotorstudy.calibration import critical_speed_rows
-from rotorstudy.io import log_to, write_csv
+from rotorstudy.io import log_to, read_dataset, write_csv
 from rotorstudy.modal_energy import critical_mode_rows, table3_rows
 from rotorstudy.plots import critical_modes_figure, save
 
 log_to(snakemake.log[0])
-datasets = {study: xr.load_dataset(path) for study, path in zip(snakemake.params.studies, snakemake.input.sweeps)}
+datasets = {study: read_dataset(path) for study, path in zip(snakemake.params.studies, snakemake.input.sweeps)}
 sweeps = {fig: (datasets[spec["study"]], spec) for fig, spec in snakemake.params.figures.items()}
 rows = critical_speed_rows(snakemake.input.engine, sweeps)
 modes, columns, shapes = critical_mode_rows(snakemake.input.engine, rows, snakemake.params.nodes)

@@ -1,12 +1,10 @@
-import xarray as xr
-
-from rotorstudy.io import log_to, read_csv
+from rotorstudy.io import log_to, read_csv, read_dataset
 from rotorstudy.plots import orbits_over_bifurcation_figure, save
 
 log_to(snakemake.log[0])
 spec = snakemake.params.spec
 changes = read_csv(snakemake.input.table)
-fig = orbits_over_bifurcation_figure(xr.load_dataset(snakemake.input.sweep), xr.load_dataset(snakemake.input.branch),
+fig = orbits_over_bifurcation_figure(read_dataset(snakemake.input.sweep), read_dataset(snakemake.input.branch),
                                      spec["node"], spec["spool"], snakemake.wildcards.fig, snakemake.params.description,
                                      changes)
 save(fig, snakemake.output[0], pdf=True)

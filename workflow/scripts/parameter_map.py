@@ -1,12 +1,10 @@
-import xarray as xr
-
 from rotorstudy.comparison import parameter_map_rows
-from rotorstudy.io import log_to, write_csv
+from rotorstudy.io import log_to, read_dataset, write_csv
 from rotorstudy.plots import parameter_map_figure, save
 
 log_to(snakemake.log[0])
 spec = snakemake.params.spec
-datasets = [xr.load_dataset(p) for p in snakemake.input.sweeps]
+datasets = [read_dataset(p) for p in snakemake.input.sweeps]
 values, variants = [], []
 for study in snakemake.params.studies:
     _, variant, index = study.split("__")

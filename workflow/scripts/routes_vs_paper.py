@@ -1,9 +1,7 @@
 from pathlib import Path
 
-import xarray as xr
-
 from rotorstudy.comparison import ROUTE_FIELDS, route_rows
-from rotorstudy.io import log_to, read_csv, spool_speed_per_rpm, write_csv
+from rotorstudy.io import log_to, read_csv, read_dataset, spool_speed_per_rpm, write_csv
 from rotorstudy.study.branches import branch_points
 from rotorstudy.yamlio import load_yaml
 
@@ -20,8 +18,8 @@ for study, spec in snakemake.params.studies.items():
         factor = 1.0
         if study in orbit_studies:
             k = orbit_studies.index(study)
-            factor = spool_speed_per_rpm(xr.load_dataset(snakemake.input.sweeps[k]), f["spool"])
-            branch = xr.load_dataset(snakemake.input.branches[k])
+            factor = spool_speed_per_rpm(read_dataset(snakemake.input.sweeps[k]), f["spool"])
+            branch = read_dataset(snakemake.input.branches[k])
             ok = branch["rpm"].values[branch["converged"].values.astype(bool)]
             branch_range = (float(ok.min()) * factor, float(ok.max()) * factor) if len(ok) else None
             changes = read_csv(snakemake.input.tables[k])

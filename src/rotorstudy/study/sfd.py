@@ -13,7 +13,7 @@ import xarray as xr
 from ..analysis.resonance import resonance_peak
 from ..engine.kinematics import RPM, spool_speeds
 from ..engine.model import load_engine
-from ..io import order_amplitude, without_final_state, write_csv
+from ..io import order_amplitude, read_dataset, without_final_state, write_csv
 from ..solver import case_from_dict
 from .sweep import operating_point, run_up_dataset, run_ups, sweep_chunk
 
@@ -25,7 +25,7 @@ def sfd_evaluation_rpm(target: dict, speed_ratio, engine_path, speed: str, reson
     dataset ``resonance``, a path or a dataset).
     """
     if speed == "resonance":
-        ds = resonance if isinstance(resonance, xr.Dataset) else xr.load_dataset(resonance)
+        ds = resonance if isinstance(resonance, xr.Dataset) else read_dataset(resonance)
         return (float(ds.attrs["resonance_reference_rpm"]),
                 f"where node {target['node']} of the engine without oil film peaks, {target['spool']} "
                 f"{ds.attrs['resonance_rpm']:.0f} rpm (run-up sweeps)")
@@ -46,8 +46,10 @@ def sfd_resonance(case_doc: dict, spool_rpm_range, step: float, node: int, spool
     to one coarse step above it, so that it reaches the peak on the branch a run-up follows.
     The resonance is the largest amplitude at ``spool``'s order of the fine part, refined by a
     parabola, or, where the run-up drops off a hardening branch after it, that grid speed.
-    Both sweeps are kept in the returned dataset (``sweep`` coordinate, ``rpm`` sorted), whose
-    attrs give ``resonance_rpm`` (of ``spool``) and ``resonance_reference_rpm``.
+    The returned dataset holds the coarse sweep's speeds outside the refined part and the refined
+    part (``rpm`` sorted and each speed once, as CF asks of a coordinate: where both sweeps ran a
+    speed, the refined run's); its attrs give ``resonance_rpm`` (of ``spool``) and
+    ``resonance_reference_rpm``.
     """
     case = case_from_dict(dict(case_doc, name=name), name)
     engine = load_engine(case.engine_path, overrides=case.engine_overrides())
@@ -62,7 +64,8 @@ def sfd_resonance(case_doc: dict, spool_rpm_range, step: float, node: int, spool
     second = sweep_chunk(case_doc, path / per, cap, name)
     fine = second.isel(rpm=slice(len(path) - len(fine_part), None))
     peak = resonance_peak(fine_part, order_amplitude(fine, node, per))
-    ds = xr.concat([first, fine], dim="rpm", combine_attrs="override").sortby("rpm")
+    outside = ~np.any(np.isclose(coarse[:, None], fine_part[None, :], rtol=0, atol=1e-6), axis=1)
+    ds = xr.concat([first.isel(rpm=np.nonzero(outside)[0]), fine], dim="rpm", combine_attrs="override").sortby("rpm")
     ds = without_final_state(ds)
     ds["own_order_amplitude"] = ("rpm", order_amplitude(ds, node, per), {
         "units": "m", "long_name": f"y amplitude of node {node} at the order of {spool} (Hann spectrum)"})
