@@ -559,6 +559,18 @@ def test_the_orbit_state_table_says_what_the_whole_state_is():
     assert rows[0]["largest_multiplier"] == 0.78 and np.isnan(rows[1]["largest_multiplier"])
     assert rows[2]["sweep_regimes"] == "node 5: period-1; node 14: chaotic" and rows[1]["lyapunov_per_s"] == 130.0
     assert orbit_state_rows(branch, None)[1]["full_state"] == "chaotic"  # no sweep: nothing said of the nodes
+    # one story per speed: the routes table's branch points name 10800 rpm as the sweep and this table do
+    from rotorstudy.comparison import route_rows
+    from rotorstudy.study.branches import branch_points
+
+    branch["converged"] = ("rpm", np.array([1, 0, 0, 0], dtype=np.int8))
+    points = branch_points(branch, 1.0, sweep)
+    assert points[1]["state"].startswith(rows[1]["full_state"]) and "Lyapunov exponent 130" in points[1]["state"]
+    assert points[2]["state"].startswith("chaotic: no periodic orbit attracts")
+    assert branch_points(branch, 1.0)[1]["state"].startswith("chaotic: no periodic orbit attracts")
+    row = route_rows("fig10a", "s", [dict(rpm=10800, route="period-doubling")], [], 1.0, (9000.0, 9000.0), points)[0]
+    assert row["verdict"] == ("no stability change on the branch; at the branch's nearest speed: periodic at the "
+                              "recorded nodes, irregular in the full state")
 
 
 def test_the_power_off_a_periods_harmonics_finds_a_second_frequency_and_names_subharmonics():

@@ -18,12 +18,13 @@ for study, spec in snakemake.params.studies.items():
         factor = 1.0
         if study in orbit_studies:
             k = orbit_studies.index(study)
-            factor = spool_speed_per_rpm(read_dataset(snakemake.input.sweeps[k]), f["spool"])
+            sweep = read_dataset(snakemake.input.sweeps[k])
+            factor = spool_speed_per_rpm(sweep, f["spool"])
             branch = read_dataset(snakemake.input.branches[k])
             ok = branch["rpm"].values[branch["converged"].values.astype(bool)]
             branch_range = (float(ok.min()) * factor, float(ok.max()) * factor) if len(ok) else None
             changes = read_csv(snakemake.input.tables[k])
-            points = branch_points(branch, factor)
+            points = branch_points(branch, factor, sweep)  # one story per speed: the sweep's names
         rows += route_rows(fig, study, routes, changes, factor, branch_range, points)
 write_csv(snakemake.output[0], rows, ROUTE_FIELDS, [
     "the bifurcations the paper's Section 4 names (config/paper_regimes.yaml, speeds of the figure's rotor, rpm)",

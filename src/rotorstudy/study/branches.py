@@ -213,15 +213,20 @@ def orbit_state(point, stability_verdict: str, settled, sigmas: float, longer=No
     return ORBIT_STATES[4]
 
 
-def branch_points(branch: xr.Dataset, speed_factor: float = 1.0) -> list:
+def branch_points(branch: xr.Dataset, speed_factor: float = 1.0, sweep: xr.Dataset | None = None) -> list:
     """Each speed of a branch dataset (:func:`periodic_branch`) as ``{"rpm": speed x
     speed_factor, "state": what is there, with its numbers}``: the orbit's stability and
     largest multiplier, or the chaos and its Lyapunov exponent (for
-    :func:`rotorstudy.comparison.route_rows`)."""
+    :func:`rotorstudy.comparison.route_rows`). With the study's ``sweep``, a chaotic speed whose
+    recorded nodes the sweep calls periodic is named as the sweep and the orbit-state table
+    name it (:func:`full_state`: periodic at the recorded nodes, irregular in the full state):
+    one story per speed."""
     steps = branch.attrs.get("steps_per_revolution", "")
     out = []
     for i, rpm in enumerate(branch["rpm"].values):
         state = str(branch["state"].values[i]) if "state" in branch else ""
+        if state.startswith("chaotic") and sweep is not None and _periodic_nodes(sweep_node_labels(sweep, rpm)):
+            state = full_state(state, sweep_node_labels(sweep, rpm))
         if bool(branch["converged"].values[i]):
             state += f" (|mu|max {float(branch['multiplier_modulus'].values[i].max()):.3g})"
         elif "longer_lyapunov_exponent" in branch and np.isfinite(branch["longer_lyapunov_exponent"].values[i]):
@@ -231,6 +236,43 @@ def branch_points(branch: xr.Dataset, speed_factor: float = 1.0) -> list:
                       f"{float(branch['lyapunov_standard_error'].values[i]):.2g} 1/s at {steps} steps per revolution)")
         out.append(dict(rpm=float(rpm) * speed_factor, state=state))
     return out
+
+
+def sweep_node_labels(sweep: xr.Dataset, rpm: float) -> list:
+    """The sweep's regime label of each recorded node at ``rpm`` on its first branch,
+    ``["node 5: period-1", ...]`` (empty where the sweep has no such speed)."""
+    from ..analysis.regimes import REGIMES
+
+    if float(rpm) not in set(sweep["rpm"].values.tolist()):
+        return []
+    codes = sweep["regime_code"].isel(branch=0).sel(rpm=float(rpm))
+    return [f"node {int(nd)}: {REGIMES[int(codes.sel(node=nd))]}" for nd in codes["node"].values]
+
+
+def _periodic_nodes(labels: list) -> bool:
+    return bool(labels) and all("period-" in lab for lab in labels)
+
+
+def full_state(state: str, labels: list) -> str:
+    """What a branch speed's ``state`` (:data:`ORBIT_STATES`) and the sweep's node ``labels``
+    (:func:`sweep_node_labels`) say together of the whole state: where the sweep calls the
+    nodes periodic but the full state's largest Lyapunov exponent is positive, the sweep's
+    ``periodic_at_nodes`` in its words (the outer rings rattling in their clearance)."""
+    from ..analysis.regimes import VERDICT_WORDS
+
+    if state.startswith("chaotic"):
+        return (f"{VERDICT_WORDS['periodic_at_nodes']} (chaotic: its exponent positive)" if _periodic_nodes(labels)
+                else "chaotic")
+    if state.endswith("periodic orbit"):
+        return "periodic"
+    if state == "diverged":
+        return "diverged"
+    if state == ORBIT_STATES[6]:
+        return "quasi-periodic (a torus): a second frequency, the exponent zero within its error"
+    if state == ORBIT_STATES[7]:
+        return ("a line at p/q of the forcing frequency to the record's resolution: a motion periodic over q forcing "
+                "periods or a torus locked near it (not shot over q periods)")
+    return "unknown: shooting did not converge and the exponent is not positive beyond its error"
 
 
 def _longer_words(branch: xr.Dataset, i: int) -> str:
@@ -259,30 +301,11 @@ def orbit_state_rows(branch: xr.Dataset, sweep: xr.Dataset | None = None) -> lis
     says of the whole state: where the sweep calls the nodes periodic but the full state's
     largest Lyapunov exponent is positive, the sweep's ``periodic_at_nodes`` in its words
     (:data:`~rotorstudy.analysis.regimes.VERDICT_WORDS`; the outer rings rattling in their clearance)."""
-    from ..analysis.regimes import REGIMES, VERDICT_WORDS
-
     rows = []
     for i, rpm in enumerate(branch["rpm"].values):
-        labels = []
-        if sweep is not None and float(rpm) in set(sweep["rpm"].values.tolist()):
-            codes = sweep["regime_code"].isel(branch=0).sel(rpm=float(rpm))
-            labels = [f"node {int(nd)}: {REGIMES[int(codes.sel(node=nd))]}" for nd in codes["node"].values]
+        labels = sweep_node_labels(sweep, rpm) if sweep is not None else []
         state = str(branch["state"].values[i])
-        periodic_nodes = bool(labels) and all("period-" in lab for lab in labels)
-        if state.startswith("chaotic"):
-            whole = (f"{VERDICT_WORDS['periodic_at_nodes']} (chaotic: its exponent positive)" if periodic_nodes
-                     else "chaotic")
-        elif state.endswith("periodic orbit"):
-            whole = "periodic"
-        elif state == "diverged":
-            whole = "diverged"
-        elif state == ORBIT_STATES[6]:
-            whole = "quasi-periodic (a torus): a second frequency, the exponent zero within its error"
-        elif state == ORBIT_STATES[7]:
-            whole = ("a line at p/q of the forcing frequency to the record's resolution: a motion periodic over q forcing "
-                     "periods or a torus locked near it (not shot over q periods)")
-        else:
-            whole = "unknown: shooting did not converge and the exponent is not positive beyond its error"
+        whole = full_state(state, labels)
         mu = branch["multiplier_modulus"].values[i]
         rows.append(dict(rpm=float(rpm), state=state,
                          largest_multiplier=float(np.nanmax(mu)) if np.isfinite(mu).any() else float("nan"),
