@@ -445,3 +445,46 @@ def test_a_linear_engine_is_settled_at_every_speed():
     ds = sweep_chunk(doc, np.arange(6300.0, 42301.0, 3600.0), 400.0, "linear/up")
     assert (ds["verdict"].values == VERDICTS.index("settled")).all(), ds["verdict"].values
     assert (ds["regime_code"].values == REGIMES.index("period-1")).all()
+
+
+VC_RIG_SPEEDS = [float(r) for r in range(2000, 13001, 1000)]
+
+
+def _vc_rig_sweep(max_transient=1000.0):
+    doc = dict(engine=str(DATA / "vc_rig.yaml"), unbalance=[], record_nodes=[3, 11],
+               integration=dict(max_transient_revolutions=max_transient))
+    return sweep_chunk(doc, VC_RIG_SPEEDS, max_transient, "vc_rig")
+
+
+def test_a_rig_forced_by_varying_compliance_alone_is_settled_and_period_one_at_every_speed():
+    """Held out: a rotor on two ball bearings under gravity, forced by their varying compliance
+    alone (forcing period 2/9 of a revolution), swept from 2000 to 13000 rpm: every speed settled
+    and period-1 at the shaft's middle and at a ring, its steps per revolution a multiple of 9.
+    The mechanism this guards: 400 or 1200 steps per revolution put 88.9 or 266.7 steps in a
+    forcing period, so the test's lag (a whole number of periods, rounded to steps once per period)
+    compared the orbit with itself at a drifting phase: at the default cap all 12 speeds ended
+    unsettled or irregular, with orbit residuals of 0.07-1.0. The cap is 1000 revolutions: the rig's damping is
+    mass-proportional at alpha = 1/s, so its slowest transient decays in about 2/alpha = 2 s
+    (700 revolutions at 7000 rpm before it repeats to the tolerance), which the linearised decay
+    time (0.35 s) does not see."""
+    ds = _vc_rig_sweep()
+    verdicts = [VERDICTS[int(v)] for v in ds["verdict"].values]
+    assert verdicts == ["settled"] * len(VC_RIG_SPEEDS), list(zip(VC_RIG_SPEEDS, verdicts))
+    assert np.all(ds["regime_code"].values == 0)
+    assert np.all(ds["settle_residual"].values <= 0.0025)
+    steps = np.rint(60.0 / np.asarray(VC_RIG_SPEEDS) / ds["time_step"].values).astype(int)
+    assert np.all(steps % 9 == 0), steps
+
+
+def test_a_step_out_of_phase_with_the_forcing_period_is_what_kept_the_vc_rig_unsettled(monkeypatch):
+    """The same rig with the alignment of the step to the forcing period turned off: the orbit
+    residual over the lag is of the order of the motion itself at 6000 rpm (not a transient: the
+    aligned run settles there in 133 revolutions)."""
+    from rotorstudy.solver import system as system_module
+
+    monkeypatch.setattr(system_module, "MAX_ALIGNMENT_SHARE", -1.0)
+    doc = dict(engine=str(DATA / "vc_rig.yaml"), unbalance=[], record_nodes=[3, 11],
+               integration=dict(max_transient_revolutions=400.0))
+    ds = sweep_chunk(doc, [6000.0], 400.0, "vc_rig")
+    assert VERDICTS[int(ds["verdict"].values[0])] != "settled" and float(ds["settle_residual"].values[0]) > 0.5
+    assert int(round(0.01 / float(ds["time_step"].values[0]))) % 9 != 0

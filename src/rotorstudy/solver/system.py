@@ -195,11 +195,17 @@ class System:
     def time_step_note(self) -> str:
         """The step used, and whether ``max_time_step`` raised the case's steps per revolution
         (then a change of ``steps_per_revolution`` below the raised number changes nothing)."""
-        asked = int(self.case.integration.steps_per_revolution)
+        integ = self.case.integration
+        asked = int(integ.steps_per_revolution)
+        capped = max(asked, int(np.ceil(60.0 / self.rpm / float(integ.max_time_step))))
         note = f"time step {self.dt:.4g} s ({self.steps_per_revolution} steps per revolution of the reference spool"
-        if self.steps_per_revolution > asked:
-            return note + (f"; integration.steps_per_revolution {asked} raised by integration.max_time_step "
-                           f"{float(self.case.integration.max_time_step):g} s)")
+        if capped > asked:
+            note += (f"; integration.steps_per_revolution {asked} raised by integration.max_time_step "
+                     f"{float(integ.max_time_step):g} s")
+        forcing = self.forcing_period()
+        if self.steps_per_revolution > capped and forcing is not None:
+            note += (f"; raised from {capped} to a multiple of {forcing.denominator}: the forcing period of {forcing} "
+                     "revolutions a whole number of steps")
         return note + ")"
 
 
@@ -291,7 +297,7 @@ def build_system(case: Case, rpm: float, engine: Engine | None = None, like: Sys
     elif like.links is not links:
         rubs = links.kinds == RUB
         links.params[rubs, rub.X0:rub.Y0 + 1] = like.links.params[rubs, rub.X0:rub.Y0 + 1]
-    set_time_step(system, steps_per_revolution(case, rpm))
+    set_time_step(system, steps_per_revolution(case, rpm, system.forcing_period()))
     return system
 
 
@@ -362,13 +368,27 @@ def _set_linear_bearings(system: System) -> None:
 MAX_RPM = 500000.0
 
 
-def steps_per_revolution(case: Case, rpm: float) -> int:
-    """The case's steps per reference revolution, raised so that ``dt <= max_time_step``.
+#: the most that aligning the step with a forcing period of a fraction of a revolution may add to
+#: the steps per revolution (a share of them; beyond it the step is left as it is)
+MAX_ALIGNMENT_SHARE = 0.125
+
+
+def steps_per_revolution(case: Case, rpm: float, forcing_period: Fraction | None = None) -> int:
+    """The case's steps per reference revolution, raised so that ``dt <= max_time_step``, then to
+    a whole number of steps per forcing period.
 
     At low speed a fixed number of steps per revolution gives time steps so
     long that the bearing contacts (ball-pass and VC frequencies, contact
     resonances near 20 kHz) are poorly resolved and Newton struggles; the cap
     keeps ``dt`` at most ``max_time_step`` (default 25 us).
+
+    A forcing period of ``p/q`` revolutions (in lowest terms; a rig forced by its bearings'
+    varying compliance alone has one of a fraction of a revolution, 2/9 for 12 balls at a cage
+    ratio of 0.375) is a whole number of steps only if ``q`` divides the steps per revolution:
+    otherwise a periodic response sampled a lag of many periods apart is compared with itself at
+    a drifting phase and never repeats to the tolerance (the steady-state test's lag is a whole
+    number of forcing periods). The steps are raised to the next multiple of ``q`` where that adds
+    at most :data:`MAX_ALIGNMENT_SHARE` of them.
     """
     n = int(case.integration.steps_per_revolution)
     period = 60.0 / rpm
@@ -378,7 +398,10 @@ def steps_per_revolution(case: Case, rpm: float) -> int:
             f"{case.source_path}: integration.max_time_step: {case.integration.max_time_step!r} s asks for "
             f"{raised:.3g} steps per revolution at {rpm:g} rpm; allowed: at most {MAX_STEPS_PER_REVOLUTION} "
             f"(max_time_step >= {period / MAX_STEPS_PER_REVOLUTION:.3g} s at this speed)")
-    return max(n, int(np.ceil(raised)))
+    n = max(n, int(np.ceil(raised)))
+    q = forcing_period.denominator if forcing_period is not None else 1
+    aligned = q * -(-n // q)
+    return aligned if aligned - n <= MAX_ALIGNMENT_SHARE * n else n
 
 
 def set_time_step(system: System, steps_per_revolution: int, fused: bool | None = None) -> None:
