@@ -408,6 +408,26 @@ def test_command_line_errors_are_messages(tmp_path, capsys, argv, key):
     assert not (tmp_path / "o.nc").exists()
 
 
+def test_a_tab_in_an_engine_or_case_file_is_named_with_its_line(tmp_path, capsys):
+    """A tab where YAML wants spaces: the message names the file, the line and the column, and
+    says that YAML indents with spaces only (PyYAML's own words name neither)."""
+    from rotorstudy.cli import main
+
+    engine = tmp_path / "engine.yaml"
+    lines = ENGINE.read_text().split("\n")
+    at = next(i for i, line in enumerate(lines) if line.startswith("spools:"))
+    lines.insert(at + 1, "\t# indented with a tab")
+    engine.write_text("\n".join(lines))
+    assert main(["modal", str(engine)]) == 2
+    err = capsys.readouterr().err
+    assert f"{engine}: not valid YAML: line {at + 2}, column 1: " in err and "a tab: YAML indents with spaces only" in err
+    case = tmp_path / "case.yaml"
+    case.write_text("engine: engine.yaml\nunbalance: [{node: 5, value: 1.0e-5}\nrecord_nodes: [5]\n")
+    assert main(["run", str(case), "--speed", "10800", "-o", str(tmp_path / "o.nc")]) == 2
+    err = capsys.readouterr().err
+    assert f"{case}: not valid YAML: line 3, column " in err and "(a tab" not in err
+
+
 def test_output_over_the_case_file_leaves_it_intact(tmp_path):
     from rotorstudy.cli import main
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import re
+from pathlib import Path
 
 import jsonschema
 import yaml
@@ -89,6 +90,25 @@ def load_yaml(text):
             raise yaml.YAMLError(f"the document expands to {size:.3g} values through its aliases (*name); allowed: at "
                                  f"most {MAX_EXPANDED_NODES:.0e} (write the values out, or use fewer nested aliases)")
     return yaml.load(text, Loader=NumberLoader)
+
+
+def yaml_error(path, exc) -> str:
+    """A YAML reader's error as one message that names the file and the line: ``<path>: not valid
+    YAML: line L, column C: <problem>`` (and, where the problem is a tab, that YAML indents with
+    spaces only)."""
+    mark = getattr(exc, "problem_mark", None)
+    problem = getattr(exc, "problem", None) or str(exc)
+    where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""
+    text = f"{path}: not valid YAML: {where}{problem}"
+    try:
+        lines = Path(path).read_text(errors="replace").split("\n") if mark is not None else []
+    except OSError:
+        lines = []
+    line = lines[mark.line] if mark is not None and mark.line < len(lines) else ""
+    if "\t" in line[:mark.column + 1] or "tab" in problem:
+        text += " (a tab: YAML indents with spaces only)"
+    context = getattr(exc, "context", None)
+    return text + (f"; {context}" if context else "")
 
 
 #: the longest value a message repeats; a longer one is cut, so that a huge value cannot flood it

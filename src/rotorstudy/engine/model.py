@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from ..yamlio import load_yaml, validate_against_schema
+from ..yamlio import load_yaml, validate_against_schema, yaml_error
 
 from ..forces import kinds as _kinds
 from .elements import BeamElement, Disk, PointMass, Spring
@@ -122,7 +122,7 @@ def load_engine(path, overrides: dict | None = None) -> Engine:
     try:
         doc = load_yaml(raw)
     except yaml.YAMLError as exc:
-        raise EngineError(f"{path}: not valid YAML: {exc}") from exc
+        raise EngineError(yaml_error(path, exc)) from exc
     if not isinstance(doc, dict):
         raise EngineError(f"{path}: <top level>: expected a mapping of engine sections")
     if overrides:

@@ -28,7 +28,7 @@ from pathlib import Path
 import yaml
 
 from ..engine.model import EngineError
-from ..yamlio import load_yaml, validate_against_schema
+from ..yamlio import load_yaml, validate_against_schema, yaml_error
 
 @dataclass(frozen=True)
 class IntegrationOptions:
@@ -405,7 +405,7 @@ def load_case(path) -> Case:
     except OSError as exc:
         raise CaseError(f"{path}: cannot read case file: {exc}") from exc
     except yaml.YAMLError as exc:
-        raise CaseError(f"{path}: not valid YAML: {exc}") from exc
+        raise CaseError(yaml_error(path, exc)) from exc
     return case_from_dict(doc, str(path), path.parent)
 
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..yamlio import key_path, load_yaml, non_finite_numbers, raise_problems, schema_problems
+from ..yamlio import key_path, load_yaml, non_finite_numbers, raise_problems, schema_problems, yaml_error
 from .plausible import plausibility_problems
 
 class ConfigError(ValueError):
@@ -74,7 +74,7 @@ def validate_config(config: dict, schema_path, filename: str = "config/config.ya
             try:
                 load_yaml(path.read_bytes())
             except Exception as exc:  # noqa: BLE001 - a YAML error of any kind, reported with the file
-                raise ConfigError(f"{source}: not valid YAML: {exc}") from exc
+                raise ConfigError(yaml_error(source, exc)) from exc
     schema = load_yaml(Path(schema_path).read_bytes())
     problems = schema_problems(config, schema, finite=False)
     if problems:  # the checks below read the structure the schema guarantees
