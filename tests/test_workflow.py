@@ -237,9 +237,13 @@ def test_an_edit_of_a_study_module_reruns_what_it_can_change(tiny_run, tmp_path,
 
 
 def test_the_report_has_the_tables_and_a_caption_per_figure(tiny_run, tmp_path):
-    """`snakemake --report` on the finished tiny study: Tables 3, 6, 7, the critical speeds and the
-    steady states are in it with their captions, and each bifurcation diagram's caption names its
-    figure, its study and its node."""
+    """`snakemake --report` on the finished tiny study: every table the default target writes is
+    in it with its caption (Tables 3, 6, 7, the critical speeds, the modal energies, the Campbell
+    crossings, each figure's regime table, the steady states, the conclusions); the categories
+    are kinds and every one has named subcategories (the study, with its own description, for a
+    study's figures; never Snakemake's "Other"); the captions come from the study's config."""
+    import json
+    import re
     import zipfile
 
     out = tmp_path / "report.zip"
@@ -248,11 +252,17 @@ def test_the_report_has_the_tables_and_a_caption_per_figure(tiny_run, tmp_path):
     with zipfile.ZipFile(out) as z:
         html = next(z.read(n).decode() for n in z.namelist() if n.endswith("report.html"))
     for table in ("table3.csv", "table6.csv", "table7.csv", "critical_speeds.csv", "steady_states.csv",
-                  "conclusions.csv", "conclusions.md"):
+                  "conclusions.csv", "conclusions.md", "modal_energy.csv", "campbell_crossings.csv",
+                  "regimes_fig10a.csv", "regimes_fig16a.csv", "verdict_explanations.csv"):
         assert f'"results/tables/{table}"' in html, table
+    categories = json.loads(re.search(r"var categories = (\{.*?\});", html).group(1))
+    assert all("Other" not in subs for subs in categories.values()), categories
+    assert "results/figures/fig10a.png" in categories["Bifurcation diagrams"]["norub: tiny: no rub"]
+    assert "results/figures/fig16a.png" in categories["Bifurcation diagrams"]["rub: tiny: nonlinear supports + rub"]
     assert "The paper's conclusions (Section 5)" in html  # the conclusions' caption
     assert "Bifurcation diagram fig10a of the study" in html and "tiny: no rub" in html
     assert "Bifurcation diagram fig16a of the study" in html and "node 5" in html
+    assert "over the paper's speed range" not in html and "to 26000.0 rpm of the reference spool" in html
 
 
 def test_rerunning_one_chunk_plans_exactly_that_job(tiny_run):

@@ -105,7 +105,7 @@ def yaml_error(path, exc) -> str:
     except OSError:
         lines = []
     line = lines[mark.line] if mark is not None and mark.line < len(lines) else ""
-    if "\t" in line[:mark.column + 1] or "tab" in problem:
+    if (mark is not None and "\t" in line[:mark.column + 1]) or "tab" in problem:
         text += " (a tab: YAML indents with spaces only)"
     context = getattr(exc, "context", None)
     return text + (f"; {context}" if context else "")

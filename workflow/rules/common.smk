@@ -78,6 +78,16 @@ def study_figures(study):
     return [f"{RES}/figures/{fig}.png" for fig in STUDIES[study]["figures"]]
 
 
+def study_label(study):
+    """A study as the report names it: its config name and its own description."""
+    return f"{study}: {STUDIES[study].get('description', '')}".rstrip(": ")
+
+
+def figure_label(wc):
+    """The report subcategory of a figure (wildcard ``fig``): its study's label."""
+    return study_label(figure_study(wc.fig))
+
+
 def figure_study(fig):
     for name, study in config["studies"].items():
         if fig in study["figures"]:

@@ -16,8 +16,10 @@ rule conclusions:
         paper=str(HERE / "config" / "paper_regimes.yaml"),
         code=code("conclusions"),
     output:
-        table=report(f"{RES}/tables/conclusions.csv", caption="../report/conclusions.rst", category="Conclusions"),
-        markdown=report(f"{RES}/tables/conclusions.md", caption="../report/conclusions.rst", category="Conclusions"),
+        table=report(f"{RES}/tables/conclusions.csv", caption="../report/conclusions.rst", category="Conclusions",
+                     subcategory="The claims file's claims"),
+        markdown=report(f"{RES}/tables/conclusions.md", caption="../report/conclusions.rst", category="Conclusions",
+                        subcategory="The claims file's claims"),
     params:
         studies=CONCLUSION_STUDIES,
         tables=CONCLUSION_TABLES,

@@ -32,9 +32,10 @@ rule convergence_table:
         fine=[f"{CONV}/{study}.nc" for study in STUDIES],
         code=code("convergence_table"),
     output:
-        table=report(f"{RES}/tables/step_convergence.csv", caption="../report/convergence.rst", category="Step convergence"),
+        table=report(f"{RES}/tables/step_convergence.csv", caption="../report/convergence.rst", category="Step convergence",
+                     subcategory="All studies"),
         markdown=report(f"{RES}/tables/step_convergence.md", caption="../report/convergence.rst",
-                        category="Step convergence"),
+                        category="Step convergence", subcategory="All studies"),
     params:
         studies=list(STUDIES),
     log:
@@ -51,7 +52,8 @@ rule convergence_figure:
         table=f"{RES}/tables/step_convergence.csv",
         code=code("convergence_figure"),
     output:
-        report(f"{RES}/figures/convergence/{{fig}}.png", caption="../report/convergence.rst", category="Step convergence"),
+        report(f"{RES}/figures/convergence/{{fig}}.png", caption="../report/convergence.rst", category="Step convergence",
+               subcategory=figure_label),
     wildcard_constraints:
         fig="|".join(FIGURES),
     params:

@@ -235,11 +235,16 @@ rule ensemble_tables:
         sfd=[f"{ENS}/{m}/sfd/{t}/table.csv" for m in MEMBERS for t in ENS_TARGETS],
         code=code("ensemble_tables"),
     output:
-        conclusions=report(f"{ENS}/tables/ensemble_conclusions.csv", caption="../report/ensemble.rst", category="Ensemble"),
-        quantities=report(f"{ENS}/tables/ensemble_quantities.csv", caption="../report/ensemble.rst", category="Ensemble"),
-        markdown=report(f"{ENS}/tables/ensemble.md", caption="../report/ensemble.rst", category="Ensemble"),
-        figure=report(f"{ENS}/figures/ensemble_conclusions.png", caption="../report/ensemble.rst", category="Ensemble"),
-        spread=report(f"{ENS}/figures/ensemble_quantities.png", caption="../report/ensemble.rst", category="Ensemble"),
+        conclusions=report(f"{ENS}/tables/ensemble_conclusions.csv", caption="../report/ensemble.rst", category="Ensemble",
+                           subcategory="Members and conclusions"),
+        quantities=report(f"{ENS}/tables/ensemble_quantities.csv", caption="../report/ensemble.rst", category="Ensemble",
+                          subcategory="Members and conclusions"),
+        markdown=report(f"{ENS}/tables/ensemble.md", caption="../report/ensemble.rst", category="Ensemble",
+                        subcategory="Members and conclusions"),
+        figure=report(f"{ENS}/figures/ensemble_conclusions.png", caption="../report/ensemble.rst", category="Ensemble",
+                      subcategory="Members and conclusions"),
+        spread=report(f"{ENS}/figures/ensemble_quantities.png", caption="../report/ensemble.rst", category="Ensemble",
+                      subcategory="Members and conclusions"),
     params:
         members=MEMBERS,
         targets={name: t["table"] for name, t in ENS_TARGETS.items()},
@@ -259,7 +264,8 @@ rule ensemble_sensitivity:
         conclusions=[f"{ENS}/{m}/tables/conclusions.csv" for m in MEMBERS[1:]],
         code=code("ensemble_sensitivity"),
     output:
-        report(f"{ENS}/tables/ensemble_sensitivity.csv", caption="../report/ensemble.rst", category="Ensemble"),
+        report(f"{ENS}/tables/ensemble_sensitivity.csv", caption="../report/ensemble.rst", category="Ensemble",
+               subcategory="Sensitivity to the reconstructed factors"),
     params:
         root=str(HERE),
         members=MEMBERS[1:],

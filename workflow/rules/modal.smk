@@ -4,8 +4,10 @@ rule table3:
         engine=ENGINE,
         code=code("table3"),
     output:
-        table=report(f"{RES}/tables/table3.csv", caption="../report/table3.rst", category="Tables"),
-        modes=report(f"{RES}/figures/fig07_modes.png", caption="../report/fig07.rst", category="Linear model"),
+        table=report(f"{RES}/tables/table3.csv", caption="../report/table3.rst", category="Linear model",
+                     subcategory="Table 3 and mode shapes"),
+        modes=report(f"{RES}/figures/fig07_modes.png", caption="../report/fig07.rst", category="Linear model",
+                     subcategory="Table 3 and mode shapes"),
     log:
         f"{RES}/logs/table3.log",
     benchmark:
@@ -19,8 +21,10 @@ rule campbell:
         engine=ENGINE,
         code=code("campbell"),
     output:
-        figure=report(f"{RES}/figures/campbell.png", caption="../report/campbell.rst", category="Linear model"),
-        critical=f"{RES}/tables/campbell_crossings.csv",
+        figure=report(f"{RES}/figures/campbell.png", caption="../report/campbell.rst", category="Linear model",
+                      subcategory="Campbell diagram"),
+        critical=report(f"{RES}/tables/campbell_crossings.csv", caption="../report/campbell.rst",
+                        category="Linear model", subcategory="Campbell diagram"),
     params:
         rpm_max=config["sweep"]["rpm_stop"],
         speed_ratio=config["defaults"].get("speed_ratio"),
@@ -37,7 +41,8 @@ rule engine_geometry:
         engine=ENGINE,
         code=code("engine_geometry"),
     output:
-        report(f"{RES}/figures/engine_geometry.png", caption="../report/geometry.rst", category="Linear model"),
+        report(f"{RES}/figures/engine_geometry.png", caption="../report/geometry.rst", category="Linear model",
+               subcategory="The engine drawn to scale"),
     log:
         f"{RES}/logs/engine_geometry.log",
     benchmark:
@@ -53,10 +58,12 @@ rule critical_speeds:
         campbell=f"{RES}/tables/campbell_crossings.csv",
         code=code("critical_speeds"),
     output:
-        table=report(f"{RES}/tables/critical_speeds.csv", caption="../report/critical_speeds.rst", category="Tables"),
-        energy=f"{RES}/tables/modal_energy.csv",
+        table=report(f"{RES}/tables/critical_speeds.csv", caption="../report/critical_speeds.rst",
+                     category="Linear model", subcategory="Critical speeds and their modes"),
+        energy=report(f"{RES}/tables/modal_energy.csv", caption="../report/critical_modes.rst",
+                      category="Linear model", subcategory="Critical speeds and their modes"),
         figure=report(f"{RES}/figures/critical_modes.png", caption="../report/critical_modes.rst",
-                      category="Linear model"),
+                      category="Linear model", subcategory="Critical speeds and their modes"),
     params:
         nodes=CRITICAL_NODES,
         studies=CRITICAL_STUDIES,

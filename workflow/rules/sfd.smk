@@ -70,9 +70,11 @@ for _target, _spec in config["sfd"]["targets"].items():
             engine=ENGINE,
             code=code("sfd_table"),
         output:
-            table=report(f"{RES}/tables/{_spec['table']}.csv", caption="../report/sfd_table.rst", category="Tables"),
+            table=report(f"{RES}/tables/{_spec['table']}.csv", caption="../report/sfd_table.rst", category="SFD damping",
+                         subcategory=f"{_target}: node {_spec['node']}, {_spec['spool']}"),
             figures=[report(f"{RES}/figures/{_spec['figure']}{step}.png", caption="../report/sfd.rst",
-                            category="SFD damping") for step in config["sfd"]["steps"]],
+                            category="SFD damping", subcategory=f"{_target}: node {_spec['node']}, {_spec['spool']}")
+                     for step in config["sfd"]["steps"]],
         params:
             sfd=config["sfd"],
             target=_target,

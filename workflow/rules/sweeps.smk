@@ -51,9 +51,9 @@ rule sweep_overview:
         code=code("sweep_overview"),
     output:
         response=report(f"{RES}/figures/sweeps/{{study}}_response.png", caption="../report/sweep_overview.rst",
-                        category="Response and spectra against speed"),
+                        category="Response and spectra against speed", subcategory=lambda wc: study_label(wc.study)),
         waterfall=report(f"{RES}/figures/sweeps/{{study}}_waterfall.png", caption="../report/sweep_overview.rst",
-                         category="Response and spectra against speed"),
+                         category="Response and spectra against speed", subcategory=lambda wc: study_label(wc.study)),
     params:
         description=lambda wc: STUDIES[wc.study]["description"],
     log:
@@ -70,8 +70,10 @@ rule bifurcation_figure:
         sweep=lambda wc: f"{RES}/sweeps/{figure_study(wc.fig)}.nc",
         code=code("bifurcation_figure"),
     output:
-        figure=report(f"{RES}/figures/{{fig}}.png", caption="../report/bifurcation.rst", category="Bifurcation diagrams"),
-        regimes=f"{RES}/tables/regimes_{{fig}}.csv",
+        figure=report(f"{RES}/figures/{{fig}}.png", caption="../report/bifurcation.rst", category="Bifurcation diagrams",
+                      subcategory=figure_label),
+        regimes=report(f"{RES}/tables/regimes_{{fig}}.csv", caption="../report/bifurcation.rst",
+                       category="Bifurcation diagrams", subcategory=figure_label),
     wildcard_constraints:
         fig="|".join(FIGURES),
     params:
@@ -91,7 +93,8 @@ rule regimes_vs_paper:
         paper=str(HERE / "config" / "paper_regimes.yaml"),
         code=code("regimes_vs_paper"),
     output:
-        report(f"{RES}/tables/regimes_vs_paper.md", caption="../report/regimes.rst", category="Regimes"),
+        report(f"{RES}/tables/regimes_vs_paper.md", caption="../report/regimes.rst", category="Comparison with the paper",
+               subcategory="Regime sequences of Section 4"),
     params:
         studies=config["studies"],
     log:
@@ -107,9 +110,10 @@ rule steady_states:
         sweeps=[f"{RES}/sweeps/{study}.nc" for study in STUDIES],
         code=code("steady_states"),
     output:
-        table=report(f"{RES}/tables/steady_states.csv", caption="../report/steady_states.rst", category="Tables"),
+        table=report(f"{RES}/tables/steady_states.csv", caption="../report/steady_states.rst", category="Steady states",
+                     subcategory="All studies"),
         explanations=report(f"{RES}/tables/verdict_explanations.csv", caption="../report/steady_states.rst",
-                            category="Tables"),
+                            category="Steady states", subcategory="All studies"),
     log:
         f"{RES}/logs/steady_states.log",
     benchmark:
@@ -127,8 +131,10 @@ for _map, _spec in (config.get("maps") or {}).items():
             sweeps=map_sweeps(_map),
             code=code("parameter_map"),
         output:
-            figure=report(f"{RES}/figures/{_map}.png", caption="../report/map.rst", category="Parameter maps"),
-            table=f"{RES}/tables/{_map}.csv",
+            figure=report(f"{RES}/figures/{_map}.png", caption="../report/map.rst", category="Parameter maps",
+                          subcategory=_map),
+            table=report(f"{RES}/tables/{_map}.csv", caption="../report/map.rst", category="Parameter maps",
+                         subcategory=_map),
         params:
             spec=_spec,
             studies=[s for s in STUDIES if s.startswith(f"{_map}__")],
@@ -174,7 +180,8 @@ rule branch_figure:
         table=f"{RES}/tables/bifurcations_{{study}}.csv",
         code=code("branch_figure"),
     output:
-        report(f"{RES}/figures/orbits_{{study}}.png", caption="../report/orbits.rst", category="Periodic orbits"),
+        report(f"{RES}/figures/orbits_{{study}}.png", caption="../report/orbits.rst", category="Periodic orbits",
+               subcategory=lambda wc: study_label(wc.study)),
     params:
         node=lambda wc: next(iter(STUDIES[wc.study]["figures"].values()))["node"],
         spool=lambda wc: next(iter(STUDIES[wc.study]["figures"].values()))["spool"],
@@ -194,7 +201,8 @@ rule orbits_over_bifurcation:
         table=lambda wc: f"{RES}/tables/bifurcations_{figure_study(wc.fig)}.csv",
         code=code("orbits_over_bifurcation"),
     output:
-        report(f"{RES}/figures/{{fig}}_orbits.png", caption="../report/orbits.rst", category="Periodic orbits"),
+        report(f"{RES}/figures/{{fig}}_orbits.png", caption="../report/orbits.rst", category="Periodic orbits",
+               subcategory=figure_label),
     wildcard_constraints:
         fig="|".join(FIGURES),
     params:

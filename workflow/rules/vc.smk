@@ -22,11 +22,13 @@ rule vc_figure:
         result=f"{RES}/vc/vc.nc",
         code=code("vc_figure"),
     output:
-        report(f"{RES}/figures/{{fig}}.png", caption="../report/vc.rst", category="VC vibration"),
+        report(f"{RES}/figures/{{fig}}.png", caption="../report/vc.rst", category="VC vibration",
+               subcategory=lambda wc: f"{wc.fig}: {config['vc']['figures'][wc.fig]['rotor']}"),
     wildcard_constraints:
         fig="fig08|fig09",
     params:
         spec=lambda wc: config["vc"]["figures"][wc.fig],
+        rpm=config["vc"]["rpm"],
     log:
         f"{RES}/logs/vc_figure/{{fig}}.log",
     benchmark:
