@@ -324,12 +324,66 @@ def test_an_unsettled_cell_of_a_parameter_map_is_not_coloured_as_a_regime():
     ds["verdict"][0, 1] = VERDICTS.index("unsettled")
     spec = {"node": 3, "spool": "shaft", "parameter": {"label": "k_c (N/m)", "key": "rub.k_c"}, "description": "test"}
     fig = parameter_map_figure([ds], [1e9], ["rig"], spec)
-    cells = {c.get_label(): c for c in fig.axes[0].collections}
-    assert "unsettled" in cells
-    assert np.allclose(cells["unsettled"].get_offsets()[:, 0], [3100.0])
-    assert np.allclose(cells["unsettled"].get_facecolor()[0][:3], 0.8)
-    regime = [c for lab, c in cells.items() if lab != "unsettled"]
-    assert all(3100.0 not in c.get_offsets()[:, 0] for c in regime)
+    cells = {c.get_label(): c.patches for c in fig.axes[0].containers}
+    assert [p.get_x() + p.get_width() / 2 for p in cells["unsettled"]] == pytest.approx([3100.0])
+    assert np.allclose(cells["unsettled"][0].get_facecolor()[:3], 0.8)
+    assert all(abs(p.get_x() + p.get_width() / 2 - 3100.0) > 1 for lab, ps in cells.items() if lab != "unsettled"
+               for p in ps)
+
+
+def _map_sweep(speeds, codes, verdicts, diverged=()):
+    """A one-branch sweep of the single-rotor rig's shape with the given regime codes and verdicts."""
+    import xarray as xr
+
+    from rotorstudy.analysis.regimes import VERDICTS
+
+    n = len(speeds)
+    ds = xr.Dataset(coords={"branch": ["up"], "rpm": np.asarray(speeds, float), "node": [4]})
+    ds["rpm_shaft"] = ("rpm", np.asarray(speeds, float))
+    ds["regime_code"] = (("branch", "rpm", "node"), np.asarray(codes, np.int8).reshape(1, n, 1))
+    ds["verdict"] = (("branch", "rpm"), np.array([[VERDICTS.index(v) for v in verdicts]], np.int8))
+    ds["diverged"] = (("branch", "rpm"), np.isin(np.arange(n), diverged).reshape(1, n))
+    return ds
+
+
+@pytest.mark.parametrize("speeds", [[3000.0, 4500.0, 6000.0, 7500.0],
+                                    [float(r) for r in np.arange(3000.0, 30001.0, 1500.0)]])
+def test_a_parameter_map_of_any_size_draws_touching_cells_and_a_legend_off_the_axes(speeds):
+    """The example rig's rub-stiffness map (19 speeds, two values) and a 4-speed variant: every
+    speed is a cell spanning its speed step, neighbours touching (no gaps), 0.8 of a row high; a
+    diverged speed a hatched cell with a cross, unsettled grey, each kind once in the legend with
+    a swatch of the legend's own size; the legend lies below the axes and their x label, over
+    neither."""
+    from rotorstudy.analysis.regimes import REGIMES
+    from rotorstudy.plots import parameter_map_figure
+
+    n = len(speeds)
+    codes = [REGIMES.index("period-1")] * n
+    codes[1] = REGIMES.index("chaotic")
+    verdicts = ["settled"] * n
+    verdicts[2] = "unsettled"
+    sweeps = [_map_sweep(speeds, codes, verdicts), _map_sweep(speeds, codes, verdicts, diverged=[n - 1])]
+    sweeps[1]["regime_code"][0, n - 1, 0] = REGIMES.index("diverged")
+    spec = {"node": 4, "spool": "shaft", "parameter": {"label": "rub stiffness k_c (N/m)", "key": "rub.k_c"},
+            "description": "rub rig: rub stiffness against speed"}
+    fig = parameter_map_figure(sweeps, [1e8, 1e9], ["nonlinear", "nonlinear"], spec)
+    ax = fig.axes[0]
+    cells = sorted((p for c in ax.containers for p in c.patches), key=lambda p: (p.get_y(), p.get_x()))
+    assert len(cells) == 2 * n
+    for row in (cells[:n], cells[n:]):
+        for a, b in zip(row, row[1:]):
+            assert a.get_x() + a.get_width() == pytest.approx(b.get_x())  # touching
+        assert [p.get_x() + p.get_width() / 2 for p in row] == pytest.approx(speeds)
+        assert all(p.get_height() == pytest.approx(0.8) for p in row)
+    legend = fig.legends[0]
+    texts = [t.get_text() for t in legend.get_texts()]
+    assert {"period-1", "chaotic", "unsettled", "diverged"} <= set(texts) and len(texts) == len(set(texts))
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    box = legend.get_window_extent(renderer)
+    assert box.y1 < ax.xaxis.label.get_window_extent(renderer).y0 and box.y1 < ax.get_window_extent(renderer).y0
+    assert box.y0 >= 0 and box.x0 >= 0 and box.x1 <= fig.bbox.width
+    assert all(h.get_window_extent(renderer).height < 20 for h in legend.legend_handles)
 
 
 def test_the_results_directory_keeps_other_configs_apart(tmp_path):

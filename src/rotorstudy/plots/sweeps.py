@@ -187,10 +187,15 @@ def waterfall_figure(ds, node: int, study: str, description: str, branch: str | 
 def parameter_map_figure(datasets: list, values: list, variants: list, spec: dict):
     """Regime of the map's node against speed (x) and the parameter (y), one panel per support variant.
 
-    Each cell is one speed of one sweep, coloured by regime; diverged speeds are
-    magenta crosses, backward whirl (``whirl_direction < -0.5``) a black ring,
-    unsettled speeds (no steady state at the transient's cap) light grey cells.
+    Each cell is one speed of one sweep, a rectangle coloured by regime that spans its speed step
+    (half way to each neighbour: no gaps, at any number of speeds; a thin white edge between
+    speeds) and 0.8 of a parameter row;
+    unsettled speeds (no steady state at the transient's cap) light grey, diverged speeds
+    hatched magenta with a cross, backward whirl (``whirl_direction < -0.5``) a black ring. The
+    legend lies below the panels, its swatches at the legend's own size.
     """
+    from matplotlib.patches import Patch
+
     from ..analysis.regimes import REGIMES
 
     plt = _plt()
@@ -198,45 +203,59 @@ def parameter_map_figure(datasets: list, values: list, variants: list, spec: dic
     fig, axes = plt.subplots(len(names), 1, figsize=(10, 2.2 + 1.6 * len(names)), sharex=True, squeeze=False)
     node, spool = spec["node"], spec["spool"]
     levels = sorted(set(values))
-    seen = set()
+    handles = {}
     for ax, name in zip(axes[:, 0], names):
         for ds, value, variant in zip(datasets, values, variants):
-            if variant != name:
-                continue
-            sel = ds.isel(branch=0)
-            speed = sel[f"rpm_{spool}"].values
-            y = np.full(len(speed), levels.index(value), float)
-            labels = np.array([REGIMES[int(c)] for c in sel["regime_code"].sel(node=node).values])
-            loose = unsettled(sel)
-            labels = np.where(loose, "unsettled", labels)  # no steady state: no regime of it either
-            step = np.median(np.diff(speed)) if len(speed) > 1 else 1.0
-            for lab in dict.fromkeys(labels):
-                rows = labels == lab
-                if lab == "diverged":
-                    ax.plot(speed[rows], y[rows], "x", color="m", ms=7, mew=1.5, label=None if lab in seen else lab)
-                else:
-                    ax.scatter(speed[rows], y[rows], marker="s", s=(200.0 * step / (speed.max() - speed.min() + step)) ** 2 * 4,
-                               color="0.8" if lab == "unsettled" else REGIME_COLOURS.get(lab, "k"),
-                               label=None if lab in seen else lab)
-                seen.add(lab)
-            if "whirl_direction" in sel:
-                back = sel["whirl_direction"].sel(node=node).values < -0.5
-                if back.any():
-                    ax.plot(speed[back], y[back], "o", mfc="none", mec="k", ms=8, mew=1.0,
-                            label=None if "backward whirl" in seen else "backward whirl")
-                    seen.add("backward whirl")
+            if variant == name:
+                _map_row(ax, ds.isel(branch=0), node, spool, levels.index(value), handles, REGIMES)
         ax.set_yticks(range(len(levels)), [f"{v:.3g}" for v in levels])
         ax.set_ylim(-0.6, len(levels) - 0.4)
         ax.set_ylabel(spec["parameter"]["label"], fontsize=8)
         ax.set_title(f"{name} supports", fontsize=9)
-        ax.grid(alpha=0.3)
+        ax.grid(alpha=0.3, axis="x")
     axes[-1, 0].set_xlabel(f"{spool} speed (rpm)")
-    handles, labels = [], []
-    for a in axes[:, 0]:
-        h, lab = a.get_legend_handles_labels()
-        handles += h
-        labels += lab
-    fig.legend(handles, labels, loc="lower center", fontsize=7, ncol=6)
+    proxies = [Patch(**style) if kind == "cell" else plt.Line2D([], [], ls="none", **style)
+               for kind, style in handles.values()]
+    fig.legend(proxies, list(handles), loc="lower center", fontsize=7, ncol=min(6, max(1, len(handles))),
+               frameon=False)
     fig.suptitle(f"{spec['description']} (node {node})", fontsize=10)
-    fig.tight_layout(rect=(0, 0.06, 1, 1))
+    rows = -(-len(handles) // 6)
+    fig.tight_layout(rect=(0, 0.035 + 0.03 * rows, 1, 1))
     return fig
+
+
+def cell_edges(speed: np.ndarray) -> np.ndarray:
+    """The edges of cells centred on ``speed`` (sorted): half way between neighbours, the ends a
+    half step out (one speed: a cell 1 % of its value wide)."""
+    speed = np.asarray(speed, float)
+    if len(speed) == 1:
+        half = 0.005 * abs(speed[0]) or 0.5
+        return np.array([speed[0] - half, speed[0] + half])
+    mid = 0.5 * (speed[1:] + speed[:-1])
+    return np.concatenate([[speed[0] - (mid[0] - speed[0])], mid, [speed[-1] + (speed[-1] - mid[-1])]])
+
+
+def _map_row(ax, sel, node: int, spool: str, row: int, handles: dict, regimes) -> None:
+    """One sweep's cells of a parameter map at height ``row``; ``handles`` collects each kind's
+    legend style once (label -> ("cell" | "mark", style))."""
+    speed = sel[f"rpm_{spool}"].values
+    order = np.argsort(speed)
+    speed = speed[order]
+    labels = np.array([regimes[int(c)] for c in sel["regime_code"].sel(node=node).values])[order]
+    labels = np.where(unsettled(sel)[order], "unsettled", labels)  # no steady state: no regime of it either
+    edges = cell_edges(speed)
+    for lab in dict.fromkeys(labels):
+        at = np.nonzero(labels == lab)[0]
+        style = (dict(facecolor="m", edgecolor="m", hatch="xx", alpha=0.5) if lab == "diverged" else
+                 dict(facecolor="0.8" if lab == "unsettled" else REGIME_COLOURS.get(lab, "k"), edgecolor="w",
+                      linewidth=0.4))
+        ax.bar(edges[at], 0.8, width=edges[at + 1] - edges[at], bottom=row - 0.4, align="edge", label=lab, **style)
+        handles.setdefault(lab, ("cell", style))
+        if lab == "diverged":
+            ax.plot(speed[at], np.full(len(at), row), "x", color="m", ms=7, mew=1.5)
+    if "whirl_direction" in sel:
+        back = sel["whirl_direction"].sel(node=node).values[order] < -0.5
+        if back.any():
+            style = dict(marker="o", mfc="none", mec="k", ms=8, mew=1.0)
+            ax.plot(speed[back], np.full(back.sum(), row), ls="none", label="backward whirl", **style)
+            handles.setdefault("backward whirl", ("mark", style))
