@@ -22,8 +22,9 @@ study: setup
 	$(PY) workflow/unlock_if_stale.py .
 	$(SNAKEMAKE) -j$(JOBS)
 
+# the test files spread over $(JOBS) workers, each file's tests in one of them (its fixtures built once)
 test: setup
-	$(PY) -m pytest
+	$(PY) -m pytest -n $(JOBS) --dist loadfile
 
 # opt-in: installs Debian's SLURM and munge, runs the tiny study on a one-node cluster (root needed)
 test-slurm: setup
