@@ -242,6 +242,25 @@ def test_written_datasets_follow_cf_conventions(tmp_path):
     assert "final_q" not in ds and ds["start_q"].dims == ("branch", "rpm", "state_dof")
 
 
+def test_labelled_dimensions_and_time_round_trip_through_cf(tmp_path):
+    """cf_dataset and read_dataset are inverses: a two-branch dataset with a labelled direction and
+    a time series comes back with its labels, its time in seconds first and its values; a label that
+    cannot be a CF flag meaning (a space in it) is refused instead of being written wrong."""
+    from rotorstudy.io import cf_dataset, read_dataset, write_netcdf
+
+    ds = xr.Dataset(coords={"branch": ["up", "down"], "time": [0.0, 0.5, 1.0], "direction": ["x", "y"]})
+    ds["displacement"] = (("branch", "time", "direction"), np.arange(12.0).reshape(2, 3, 2), {"units": "m"})
+    ds["diverged"] = (("branch",), np.array([False, True]))
+    write_netcdf(ds, tmp_path / "d.nc")
+    back = read_dataset(tmp_path / "d.nc")
+    assert list(back["branch"].values) == ["up", "down"] and list(back["direction"].values) == ["x", "y"]
+    assert back["displacement"].dims == ("time", "branch", "direction")
+    xr.testing.assert_equal(back["displacement"], ds["displacement"].transpose("time", ...))
+    assert back["time"].attrs["units"] == "s" and back["diverged"].values.tolist() == [False, True]
+    with pytest.raises(ValueError, match="cannot be CF flag meanings"):
+        cf_dataset(ds.assign_coords(branch=["run up", "down"]))
+
+
 def test_a_single_spool_engine_is_labelled_by_its_own_spool(tmp_path):
     """The test rig's only spool is `shaft`: its datasets, sweep axis and figures name it, not
     the paper's rotor1; the waterfall's title is wrapped to the figure, not clipped."""

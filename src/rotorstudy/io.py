@@ -392,6 +392,9 @@ def cf_dataset(ds: xr.Dataset) -> xr.Dataset:
         coord = ds[dim]
         if coord.dtype.kind in "USO":
             labels = [str(v) for v in coord.values]
+            if any(not lab or any(c.isspace() for c in lab) for lab in labels):
+                raise ValueError(f"dimension {dim!r}: labels {labels} cannot be CF flag meanings (a label is empty or "
+                                 "holds a space)")
             attrs = dict(coord.attrs, flag_values=np.arange(len(labels), dtype=np.int32),
                          flag_meanings=" ".join(labels), **{LABELS_ATTR: 1})
             ds = ds.assign_coords({dim: (dim, np.arange(len(labels), dtype=np.int32), attrs)})
