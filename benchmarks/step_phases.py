@@ -9,8 +9,9 @@ operating point (nonlinear supports, no rub, the paper's Group 1), in a compiled
 that the table's last column adds up to an estimate of the step, printed beside the measured
 step: every phase a function of its own (the linear response, the link predictors, the Newton
 predictor, the forces and each evaluation's residual, the Newton updates and matrices, the
-update with ``P g``); what is left is the predictor loop inline in the step, the Newton loop's
-own bookkeeping, the guard and the record. Medians of 5 repeats, in microseconds.
+update with ``P g``, and a replica of the predictor loop the step has inline); what is left is the
+Newton loop's own bookkeeping, the guard, the record and the loops' overhead. Medians of 5
+repeats, in microseconds.
 """
 from __future__ import annotations
 
@@ -169,6 +170,7 @@ def phases(reduced: bool, rpm: float, calls: int) -> dict:
                                         per_step["factorizations"])
     sc = sa["scheme"]
     qq, vv, aa = (np.ascontiguousarray(x[sa["perm"]]) for x in (st.q, st.v, st.a))
+    rows.update(predictor_row(qq, vv, aa, sc, fused, calls))
     rows["update: P g and the Newmark relations"] = (_timed(loop_update, calls, qq, vv, aa, sc, fused, links, g,
                                                             np.zeros(m2), out.copy(), qq.copy(), vv.copy(),
                                                             np.zeros(n), np.zeros(n)), 1.0)
@@ -177,6 +179,40 @@ def phases(reduced: bool, rpm: float, calls: int) -> dict:
                 measured_step_us=step_us, phases=table, per_step=per_step,
                 sum_of_phases_us=sum(v["us_per_step"] for v in table.values()),
                 floor=step_floor(s, per_step, r, phase))
+
+
+@njit
+def _predict(q, v, a, sc, fused, q_hat, v_hat, uw, uw_rows):
+    """The kernel's inline predictor and history weights (generalized_alpha_run's first loop)."""
+    dt, am, af, gamma, beta, cq, cv, cm = sc.dt, sc.am, sc.af, sc.gamma, sc.beta, sc.cq, sc.cv, sc.cm
+    for i in range(q.shape[0]):
+        qh = q[i] + dt * v[i] + dt * dt * (0.5 - beta) * a[i]
+        vh = v[i] + dt * (1.0 - gamma) * a[i]
+        q_hat[i] = qh
+        v_hat[i] = vh
+        u = (1.0 - am) * cq * qh - am * a[i] + af * cm * q[i]
+        w = (1.0 - af) * (cv * qh - vh) - af * v[i] + af * cv * q[i]
+        if fused:
+            uw_rows[0, i] = u
+            uw_rows[1, i] = w
+        else:
+            uw[i, 0] = u
+            uw[i, 1] = w
+
+
+def predictor_row(q, v, a, sc, fused, calls: int) -> dict:
+    """The kernel's inline predictor loop (the Newmark predictors and the history weights), timed
+    as its replica :func:`_predict` on the settled state ``q, v, a`` (block order)."""
+    n = q.shape[0]
+    q_hat, v_hat, uw, uw_rows = np.zeros(n), np.zeros(n), np.zeros((n, 2)), np.zeros((2, n))
+
+    @njit
+    def loop_predict(k, q, v, a, sc, fused, q_hat, v_hat, uw, uw_rows):
+        for _ in range(k):
+            _predict(q, v, a, sc, fused, q_hat, v_hat, uw, uw_rows)
+
+    return {"predictor and history weights (inline loop)": (_timed(loop_predict, calls, q, v, a, sc, fused, q_hat,
+                                                                    v_hat, uw, uw_rows), 1.0)}
 
 
 def step_work(system, per_step: dict, r, phase) -> dict:
@@ -289,7 +325,7 @@ def main(argv=None) -> int:
         print(f"{'phase':<44} {'us per call':>12} {'per step':>9} {'us per step':>12}")
         for k, v in m["phases"].items():
             print(f"{k:<44} {v['us_per_call']:>12.3f} {v['per_step']:>9.2f} {v['us_per_step']:>12.3f}")
-        print(f"{'sum (the inline predictor loop not timed)':<44} {'':>12} {'':>9} {m['sum_of_phases_us']:>12.3f}")
+        print(f"{'sum of the timed phases':<44} {'':>12} {'':>9} {m['sum_of_phases_us']:>12.3f}")
         print(f"{'measured step':<44} {'':>12} {'':>9} {m['measured_step_us']:>12.3f}")
         fl = m["floor"]
         print(f"\nthe step's floor ({fl['rates']['l1_dot_gflops']:.1f} GFLOP/s multiply-adds in L1, "
