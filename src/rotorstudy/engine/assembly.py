@@ -112,15 +112,22 @@ def linear_bearing_matrices(assembly: "Assembly", spool_speeds: dict | None = No
     K, C = np.zeros((n, n)), np.zeros((n, n))
     for lb in assembly.engine.linear_bearings:
         rpm = (spool_speeds or {}).get(lb.spool, 0.0) * 30.0 / np.pi
-        kb, cb = lb.coefficients_at(rpm)
-        ends = [(assembly.translation_pair(lb.node_a), 1.0)]
-        if lb.node_b is not None:
-            ends.append((assembly.translation_pair(lb.node_b), -1.0))
-        for ia, sa in ends:
-            for ib, sb in ends:
-                K[np.ix_(ia, ib)] += sa * sb * kb
-                C[np.ix_(ia, ib)] += sa * sb * cb
+        add_link_matrices(assembly, K, C, lb.node_a, lb.node_b, *lb.coefficients_at(rpm))
     return K, C
+
+
+def add_link_matrices(assembly: "Assembly", K: np.ndarray, C: np.ndarray, node_a: int, node_b: int | None,
+                      k: np.ndarray, c: np.ndarray) -> None:
+    """Add a link's 2x2 stiffness ``k`` (N/m) and damping ``c`` (N s/m), acting on the relative
+    lateral motion of ``node_a`` against ``node_b`` (``None``: ground), to the full-DOF ``K`` and
+    ``C``, in place."""
+    ends = [(assembly.translation_pair(node_a), 1.0)]
+    if node_b is not None:
+        ends.append((assembly.translation_pair(node_b), -1.0))
+    for ia, sa in ends:
+        for ib, sb in ends:
+            K[np.ix_(ia, ib)] += sa * sb * k
+            C[np.ix_(ia, ib)] += sa * sb * c
 
 
 def uncoupled_blocks(*matrices) -> list:

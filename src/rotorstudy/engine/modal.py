@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg as sla
 
-from .assembly import Assembly, linear_bearing_matrices
+from .assembly import Assembly, add_link_matrices, linear_bearing_matrices
 
 from .kinematics import RPM, spool_speeds  # noqa: F401  (re-exported: modal analyses take spool speeds)
 
@@ -83,11 +83,7 @@ def sfd_matrices(assembly: Assembly) -> tuple:
     K, C = np.zeros((n, n)), np.zeros((n, n))
     for link in assembly.engine.sfds:
         k, c = sfd_kind.linearised(sfd_kind.row(link, {}), np.zeros(2), np.zeros((2, 2)), np.zeros((2, 2)))
-        ends = [(assembly.translation_pair(link.ring), 1.0), (assembly.translation_pair(link.housing), -1.0)]
-        for ia, sa in ends:
-            for ib, sb in ends:
-                K[np.ix_(ia, ib)] += sa * sb * k
-                C[np.ix_(ia, ib)] += sa * sb * c
+        add_link_matrices(assembly, K, C, link.ring, link.housing, k, c)
     return K, C
 
 
@@ -261,7 +257,8 @@ def default_max_rpm(assembly: Assembly, n_modes: int, speed_ratio: float | None 
     standstill (repeats counted, as the diagram follows an x/y pair as two modes at speed), rounded
     up to 100 rpm: every spool's line passes every drawn mode's standstill frequency (a forward
     mode that gyroscopic stiffening lifts faster than the speed may still never be crossed)."""
-    f = modal_analysis(assembly, {}, damped=False).frequency_hz  # at standstill an x/y pair twice, as at speed
+    f = undamped_frequencies(assembly)  # at standstill an x/y pair twice, as at speed
+    f = f[f > 1e-3]  # a rigid-body mode (below a millihertz) is not one the diagram follows
     top = f[min(n_modes, len(f)) - 1]
     slowest = min(v / RPM for v in spool_speeds(assembly.engine, 1.0, speed_ratio).values())
     return float(np.ceil(margin * 60.0 * top / slowest / 100.0) * 100.0)
