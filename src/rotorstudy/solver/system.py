@@ -197,7 +197,7 @@ class System:
         (then a change of ``steps_per_revolution`` below the raised number changes nothing)."""
         integ = self.case.integration
         asked = int(integ.steps_per_revolution)
-        capped = max(asked, int(np.ceil(60.0 / self.rpm / float(integ.max_time_step))))
+        capped = steps_per_revolution(self.case, self.rpm)  # before the alignment to the forcing period
         note = f"time step {self.dt:.4g} s ({self.steps_per_revolution} steps per revolution of the reference spool"
         if capped > asked:
             note += (f"; integration.steps_per_revolution {asked} raised by integration.max_time_step "

@@ -225,8 +225,9 @@ def branch_points(branch: xr.Dataset, speed_factor: float = 1.0, sweep: xr.Datas
     out = []
     for i, rpm in enumerate(branch["rpm"].values):
         state = str(branch["state"].values[i]) if "state" in branch else ""
-        if state.startswith("chaotic") and sweep is not None and _periodic_nodes(sweep_node_labels(sweep, rpm)):
-            state = full_state(state, sweep_node_labels(sweep, rpm))
+        labels = sweep_node_labels(sweep, rpm) if sweep is not None and state.startswith("chaotic") else []
+        if _periodic_nodes(labels):
+            state = full_state(state, labels)
         if bool(branch["converged"].values[i]):
             state += f" (|mu|max {float(branch['multiplier_modulus'].values[i].max()):.3g})"
         elif "longer_lyapunov_exponent" in branch and np.isfinite(branch["longer_lyapunov_exponent"].values[i]):
