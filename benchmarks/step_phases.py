@@ -9,9 +9,9 @@ operating point (nonlinear supports, no rub, the paper's Group 1), in a compiled
 that the table's last column adds up to an estimate of the step, printed beside the measured
 step: every phase a function of its own (the linear response, the link predictors, the Newton
 predictor, the forces and each evaluation's residual, the Newton updates and matrices, the
-update with ``P g``, and a replica of the predictor loop the step has inline); what is left is the
-Newton loop's own bookkeeping, the guard, the record and the loops' overhead. Medians of 5
-repeats, in microseconds.
+update with ``P g``, and the predictor loop the step has inline, as the tangent's copy of it);
+what is left is the Newton loop's own bookkeeping, the guard, the record and the loops'
+overhead. Medians of 5 repeats, in microseconds.
 """
 from __future__ import annotations
 
@@ -181,35 +181,20 @@ def phases(reduced: bool, rpm: float, calls: int) -> dict:
                 floor=step_floor(s, per_step, r, phase))
 
 
-@njit
-def _predict(q, v, a, sc, fused, q_hat, v_hat, uw, uw_rows):
-    """The kernel's inline predictor and history weights (generalized_alpha_run's first loop)."""
-    dt, am, af, gamma, beta, cq, cv, cm = sc.dt, sc.am, sc.af, sc.gamma, sc.beta, sc.cq, sc.cv, sc.cm
-    for i in range(q.shape[0]):
-        qh = q[i] + dt * v[i] + dt * dt * (0.5 - beta) * a[i]
-        vh = v[i] + dt * (1.0 - gamma) * a[i]
-        q_hat[i] = qh
-        v_hat[i] = vh
-        u = (1.0 - am) * cq * qh - am * a[i] + af * cm * q[i]
-        w = (1.0 - af) * (cv * qh - vh) - af * v[i] + af * cv * q[i]
-        if fused:
-            uw_rows[0, i] = u
-            uw_rows[1, i] = w
-        else:
-            uw[i, 0] = u
-            uw[i, 1] = w
-
-
 def predictor_row(q, v, a, sc, fused, calls: int) -> dict:
     """The kernel's inline predictor loop (the Newmark predictors and the history weights), timed
-    as its replica :func:`_predict` on the settled state ``q, v, a`` (block order)."""
+    as the function the tangent step calls for it (:func:`rotorstudy.solver.tangent._predict`, the
+    same loop) on the settled state ``q, v, a`` (block order)."""
+    from rotorstudy.solver.tangent import _predict
+
     n = q.shape[0]
     q_hat, v_hat, uw, uw_rows = np.zeros(n), np.zeros(n), np.zeros((n, 2)), np.zeros((2, n))
 
     @njit
     def loop_predict(k, q, v, a, sc, fused, q_hat, v_hat, uw, uw_rows):
         for _ in range(k):
-            _predict(q, v, a, sc, fused, q_hat, v_hat, uw, uw_rows)
+            _predict(q, v, a, sc.dt, sc.am, sc.af, sc.gamma, sc.beta, sc.cq, sc.cv, sc.cm, fused, q_hat, v_hat, uw,
+                     uw_rows)
 
     return {"predictor and history weights (inline loop)": (_timed(loop_predict, calls, q, v, a, sc, fused, q_hat,
                                                                     v_hat, uw, uw_rows), 1.0)}
