@@ -149,7 +149,7 @@ def generalized_alpha_run(q, v, a, t0, sc, n_steps, linear, loads, links, record
     uw, uw_rows = np.empty((n, 2)), np.empty((2, n))
     xb, yb = np.zeros(blk_inv.shape[1]), np.zeros(blk_inv.shape[1])
     r, rd, r_hat, rd_hat, r_lin = np.empty(m2), np.empty(m2), np.empty(m2), np.empty(m2), np.empty(m2)
-    g, g_prev, g_scaled = np.zeros(m2), np.zeros(m2), np.empty(m2)
+    g, g_prev, g_scaled, r_prev = np.zeros(m2), np.zeros(m2), np.empty(m2), np.empty(m2)
     nw = newton_work(m2, nl)
     # the Newton matrix is not factored yet, the contraction 0.5 until measured, measured long ago
     memory = np.array([0.0, 0.5, float(CHECK_EVERY)])
@@ -167,7 +167,8 @@ def generalized_alpha_run(q, v, a, t0, sc, n_steps, linear, loads, links, record
     eps_peak = link_forces(r, rd, phase, links.kinds, links.params, links.omegas, links.dirs, g, nw.kmat, nw.dmat)
     if eps_peak >= eps_limit:
         return SFD_CONTACT, 0, 0, eps_peak, 0, 0
-    g_prev[:] = g
+    g_prev[:] = g  # the first step extrapolates from rest: r_ext = r0, g_ext = g0
+    r_prev[:] = r
     if not fused:
         _effective_product(linear.h_ptr, linear.h_idx, linear.a_val, q, aq)
     if n_tan > 0:
@@ -202,8 +203,8 @@ def generalized_alpha_run(q, v, a, t0, sc, n_steps, linear, loads, links, record
                 _block_solve(blk_start, blk_inv, rhs, q_lin)
         link_predictors(links, fused, q_lin, q_hat, v_hat, g_scaled, r_lin, r_hat, rd_hat)
         link_phases(t1, kinds, params, omegas, angle0, phase)
-        status, updates, evals, facts, eps = link_solve(r, r_lin, r_hat, rd_hat, sc.cv, links, g, g_prev, phase,
-                                                        newton, nw, memory)
+        status, updates, evals, facts, eps = link_solve(r, r_prev, r_lin, r_hat, rd_hat, sc.cv, links, g, g_prev,
+                                                        phase, newton, nw, memory)
         newton_total += updates
         evaluations += evals
         factorizations += facts
