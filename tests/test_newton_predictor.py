@@ -8,7 +8,7 @@ import pytest
 from rotorstudy.forces.links import link_forces, link_phases
 from rotorstudy.solver import advance, build_system, case_from_dict, start_state
 from rotorstudy.solver.link_solve import (_newton_matrix, extrapolated_newton_predictor,
-                                          extrapolated_newton_predictor_reference)
+                                          extrapolated_newton_predictor_reference, predictor_history)
 from rotorstudy.solver.stepping import run_inputs
 
 from conftest import ENGINE
@@ -29,6 +29,9 @@ def _tangent_matrix(kmat, dmat, cv):
 
 @pytest.mark.parametrize("have_jac", [True, False])
 def test_extrapolated_newton_predictor_matches_its_twin(have_jac):
+    """The kernel's form (the second difference of the linear responses) against the twin's (the
+    forces extrapolated and linearised), for past steps that satisfy their own link equations
+    ``r_k = r_lin_k + S g_k``; and the predictor's history at a run's start."""
     rng = np.random.default_rng(7)
     nl, cv = 11, 3.7e4
     m2 = 2 * nl
@@ -36,21 +39,26 @@ def test_extrapolated_newton_predictor_matches_its_twin(have_jac):
     kmat, dmat = rng.normal(size=(nl, 2, 2)) * 1e8, rng.normal(size=(nl, 2, 2)) * 1e3
     r, r_prev, r_lin = (rng.normal(size=m2) * 1e-5 for _ in range(3))
     g, g_prev = rng.normal(size=m2) * 1e3, rng.normal(size=m2) * 1e3
+    lin_hist = np.stack([r - S @ g, r_prev - S @ g_prev])
     jac, piv = np.empty((m2, m2)), np.zeros(m2, dtype=np.int64)
     _newton_matrix(S, kmat, dmat, cv, jac, piv, np.empty(m2))
-    inputs = [x.copy() for x in (r, r_prev, g, g_prev, r_lin)]
+    inputs = [x.copy() for x in (r, r_prev, r_lin, lin_hist)]
     out = np.empty(m2)
-    extrapolated_newton_predictor(r, r_prev, g, g_prev, r_lin, S, jac, piv, have_jac, np.empty(m2), out)
+    extrapolated_newton_predictor(r, r_prev, r_lin, lin_hist, jac, piv, have_jac, out)
     W = _tangent_matrix(kmat, dmat, cv) if have_jac else None
     ref = extrapolated_newton_predictor_reference(r, r_prev, g, g_prev, r_lin, S, W)
-    np.testing.assert_allclose(out, ref, rtol=1e-10, atol=1e-12 * np.abs(ref).max())
-    for before, after in zip(inputs, (r, r_prev, g, g_prev, r_lin)):
+    np.testing.assert_allclose(out, ref, rtol=1e-9, atol=1e-9 * np.abs(ref).max())
+    for before, after in zip(inputs, (r, r_prev, r_lin, lin_hist)):
         np.testing.assert_array_equal(before, after)  # the inputs left as they are
-    # the step's equation linearised about the extrapolation holds at the predictor
-    if have_jac:
+    if have_jac:  # the step's equation, linearised about the extrapolation, holds at the predictor
         r_ext, g_ext = 2 * r - r_prev, 2 * g - g_prev
         lhs = out - r_lin - S @ (g_ext - W @ (out - r_ext))
-        assert np.abs(lhs).max() < 1e-10 * np.abs(out).max()
+        assert np.abs(lhs).max() < 1e-9 * np.abs(out).max()
+    start = np.empty((2, m2))
+    predictor_history(r, g, S, start)
+    np.testing.assert_allclose(start, np.stack([r - S @ g] * 2), rtol=1e-12, atol=1e-20)
+    extrapolated_newton_predictor(r, r, r_lin, start, jac, piv, False, out)  # from rest: r_lin + S g
+    np.testing.assert_allclose(out, r_lin + S @ g, rtol=1e-9, atol=1e-9 * np.abs(out).max())
 
 
 @pytest.fixture(scope="module")

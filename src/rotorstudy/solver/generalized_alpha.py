@@ -47,7 +47,7 @@ from ..forces.links import link_forces, link_phases
 from .linear_step import (_BLAS_BLOCK, _block_solve, _block_solve_blas, _effective_product, link_predictors,
                           linear_response_fused, linear_rhs, update_state)
 from .link_solve import (BOUND_EXCEEDED, CHECK_EVERY, NEWTON_FAILED, NONFINITE, OK, SFD_CONTACT, NewtonOptions,
-                         _gather, link_solve, newton_work)
+                         _gather, link_solve, newton_work, predictor_history)
 from .tangent import tangent_start, tangent_step, tangent_work
 
 __all__ = ["BOUND_EXCEEDED", "NEWTON_FAILED", "NONFINITE", "OK", "SFD_CONTACT", "LinearStructure", "LinkTable", "Loads",
@@ -149,7 +149,7 @@ def generalized_alpha_run(q, v, a, t0, sc, n_steps, linear, loads, links, record
     uw, uw_rows = np.empty((n, 2)), np.empty((2, n))
     xb, yb = np.zeros(blk_inv.shape[1]), np.zeros(blk_inv.shape[1])
     r, rd, r_hat, rd_hat, r_lin = np.empty(m2), np.empty(m2), np.empty(m2), np.empty(m2), np.empty(m2)
-    g, g_prev, g_scaled, r_prev = np.zeros(m2), np.zeros(m2), np.empty(m2), np.empty(m2)
+    g, g_scaled, r_prev, lin_hist = np.zeros(m2), np.empty(m2), np.empty(m2), np.empty((2, m2))
     nw = newton_work(m2, nl)
     # the Newton matrix is not factored yet, the contraction 0.5 until measured, measured long ago
     memory = np.array([0.0, 0.5, float(CHECK_EVERY)])
@@ -167,8 +167,8 @@ def generalized_alpha_run(q, v, a, t0, sc, n_steps, linear, loads, links, record
     eps_peak = link_forces(r, rd, phase, links.kinds, links.params, links.omegas, links.dirs, g, nw.kmat, nw.dmat)
     if eps_peak >= eps_limit:
         return SFD_CONTACT, 0, 0, eps_peak, 0, 0
-    g_prev[:] = g  # the first step extrapolates from rest: r_ext = r0, g_ext = g0
-    r_prev[:] = r
+    r_prev[:] = r  # the Newton predictor's history: the first step extrapolates from rest
+    predictor_history(r, g, links.S, lin_hist)
     if not fused:
         _effective_product(linear.h_ptr, linear.h_idx, linear.a_val, q, aq)
     if n_tan > 0:
@@ -203,7 +203,7 @@ def generalized_alpha_run(q, v, a, t0, sc, n_steps, linear, loads, links, record
                 _block_solve(blk_start, blk_inv, rhs, q_lin)
         link_predictors(links, fused, q_lin, q_hat, v_hat, g_scaled, r_lin, r_hat, rd_hat)
         link_phases(t1, kinds, params, omegas, angle0, phase)
-        status, updates, evals, facts, eps = link_solve(r, r_prev, r_lin, r_hat, rd_hat, sc.cv, links, g, g_prev,
+        status, updates, evals, facts, eps = link_solve(r, r_prev, r_lin, lin_hist, r_hat, rd_hat, sc.cv, links, g,
                                                         phase, newton, nw, memory)
         newton_total += updates
         evaluations += evals

@@ -7,11 +7,15 @@ coordinates ``r1 = r_lin + S g(r1, rd1, t1)`` (``S = B^T A^-1 B``, ``rd1`` affin
 in time, ``r_ext = 2 r_n - r_(n-1)`` and ``g_ext = 2 g_n - g_(n-1)``, and the forces taken as
 ``g(r) ~ g_ext - W (r - r_ext)`` about them (``W = -dg/dr - cv dg/drd``, the links' tangent),
 so that the step's equation becomes ``(I + S W)(r - r_ext) = r_lin + S g_ext - r_ext``, one solve
-with the kept Newton matrix ``I + S W``, no evaluation. Where no factored matrix is kept, the
-predictor is the linear response to the extrapolated forces, ``r_lin + S g_ext``. Of the two,
-the first follows the motion the contacts' stiffness makes within the step (the linear response
-alone puts the coordinates where ``g_ext`` pushes them, however stiff the contact that resists
-the move): at 8400 rpm on the reduced engine its error is a median 1.8e-10 m against 2.2e-9 m.
+with the kept Newton matrix ``I + S W``, no evaluation. By each past step's own equation
+``S g_k = r_k - r_lin_k``, the right-hand side is the second difference of the linear responses,
+``r_lin - 2 r_lin_n + r_lin_(n-1)``: the predictor needs the last two linear responses, not the
+forces, and no product with ``S``. Where no factored matrix is kept, the predictor is
+``r_ext`` plus that difference, the linear response to the extrapolated forces ``r_lin + S g_ext``.
+Of the two, the first follows the motion the contacts' stiffness allows within the step (the
+linear response alone puts the coordinates where ``g_ext`` pushes them, however stiff the
+contact that resists the move): at 8400 rpm on the reduced engine its error is a median 1.8e-10 m
+against 2.2e-9 m.
 The Newton matrix ``I + S dg/dr`` is factored only when an update contracts the residual by less
 than 10x or needs the line search, and is otherwise kept from step to step (a chord iteration).
 The iteration stops after an update ``delta`` when ``|delta| < tol`` or when the error it leaves,
@@ -283,30 +287,40 @@ def _newton_matrix(S, kmat, dmat, cv, jac, piv, work):
 
 
 @njit(cache=True, _nrt=False)
-def extrapolated_newton_predictor(r, r_prev, g, g_prev, r_lin, S, jac, piv, have_jac, g_ext, out):
+def extrapolated_newton_predictor(r, r_prev, r_lin, lin_hist, jac, piv, have_jac, out):
     """The Newton solve's starting point (module docstring), into ``out``.
 
-    ``r``, ``g``: the last step's link coordinates (m) and forces (N); ``r_prev``, ``g_prev``
-    those of the step before; ``r_lin`` this step's linear response (m); ``S`` the links'
-    compliance (m/N); ``jac``, ``piv`` the factored Newton matrix ``I + S W`` (:func:`_newton_matrix`)
-    if ``have_jac``; ``g_ext`` a work array (2L). Returns ``out = r_ext + (I + S W)^-1 (r_lin + S
-    g_ext - r_ext)``, or ``r_lin + S g_ext`` without a factored matrix; the inputs are left as they are.
+    ``r``, ``r_prev``: the link coordinates of the last step and of the one before (m); ``r_lin``
+    this step's linear response and ``lin_hist`` (2, 2L) those of the last step and of the one
+    before (m); ``jac``, ``piv`` the factored Newton matrix ``I + S W`` (:func:`_newton_matrix`)
+    if ``have_jac``. Returns ``out = r_ext + (I + S W)^-1 (r_lin - 2 r_lin_n + r_lin_(n-1))``, or
+    ``r_ext`` plus that difference without a factored matrix; the inputs are left as they are.
     """
     m2 = r.shape[0]
     for i in range(m2):
-        g_ext[i] = 2.0 * g[i] - g_prev[i]
-    _affine_product(r_lin, S, g_ext, out)
+        out[i] = r_lin[i] - 2.0 * lin_hist[0, i] + lin_hist[1, i]
     if have_jac:
-        for i in range(m2):
-            out[i] -= 2.0 * r[i] - r_prev[i]
         _lu_solve(jac, piv, out)
-        for i in range(m2):
-            out[i] += 2.0 * r[i] - r_prev[i]
+    for i in range(m2):
+        out[i] += 2.0 * r[i] - r_prev[i]
+
+
+@njit(cache=True, _nrt=False)
+def predictor_history(r, g, S, lin_hist):
+    """The predictor's history at a run's start (link coordinates ``r``, forces ``g``): both past
+    linear responses ``r - S g`` (the link equation's), so that the first step extrapolates from
+    rest, ``r_ext = r`` and ``g_ext = g``."""
+    _matvec(S, g, lin_hist[0])
+    for i in range(r.shape[0]):
+        lin_hist[0, i] = r[i] - lin_hist[0, i]
+        lin_hist[1, i] = lin_hist[0, i]
 
 
 def extrapolated_newton_predictor_reference(r, r_prev, g, g_prev, r_lin, S, W=None):
-    """Readable twin of :func:`extrapolated_newton_predictor` (NumPy; ``W``, the links' tangent
-    (2L, 2L), or None for the linear response to the extrapolated forces)."""
+    """Readable twin of :func:`extrapolated_newton_predictor` in its first form (module docstring):
+    ``r_ext + (I + S W)^-1 (r_lin + S g_ext - r_ext)`` from the last two steps' link coordinates
+    and forces (NumPy; ``W``, the links' tangent (2L, 2L), or None for the linear response to the
+    extrapolated forces, ``r_lin + S g_ext``)."""
     r_ext = 2.0 * np.asarray(r) - r_prev
     r_forced = r_lin + S @ (2.0 * np.asarray(g) - g_prev)
     if W is None:
@@ -315,11 +329,12 @@ def extrapolated_newton_predictor_reference(r, r_prev, g, g_prev, r_lin, S, W=No
 
 
 @njit(cache=True, _nrt=False)
-def link_solve(r, r_prev, r_lin, r_hat, rd_hat, cv, links, g, g_prev, phase, newton, work, memory):
+def link_solve(r, r_prev, r_lin, lin_hist, r_hat, rd_hat, cv, links, g, phase, newton, work, memory):
     """Solve the step's link equations ``R(r) = r - r_lin - S g(r, rd(r)) = 0`` (module
     docstring), in place in ``r`` and ``g``, from the extrapolated Newton step
-    (:func:`extrapolated_newton_predictor`); ``r_prev``, ``g_prev`` (the step before's) become
-    the last step's ``r`` and ``g``.
+    (:func:`extrapolated_newton_predictor`): ``r`` holds the last step's link coordinates on
+    entry and ``r_prev`` those of the step before, ``lin_hist`` their linear responses; they move
+    on by this step.
 
     ``links`` is the run's link table (:class:`~rotorstudy.solver.generalized_alpha.LinkTable`),
     ``newton`` its :class:`NewtonOptions`, ``work`` a :class:`NewtonWork`; ``memory`` what the
@@ -345,11 +360,12 @@ def link_solve(r, r_prev, r_lin, r_hat, rd_hat, cv, links, g, g_prev, phase, new
     evaluations = 0
     factorizations = 0
     eps_max = 0.0
-    extrapolated_newton_predictor(r, r_prev, g, g_prev, r_lin, S, jac, piv, have_jac, delta, r_try)
+    extrapolated_newton_predictor(r, r_prev, r_lin, lin_hist, jac, piv, have_jac, r_try)
     for i in range(m2):
-        g_prev[i] = g[i]
         r_prev[i] = r[i]
         r[i] = r_try[i]
+        lin_hist[1, i] = lin_hist[0, i]
+        lin_hist[0, i] = r_lin[i]
     res_norm, eps = _residual(r, r_hat, rd_hat, cv, r_lin, S, phase, kinds, params, omegas, dirs, g, kmat, dmat, rd, res)
     evaluations += 1
     eps_max = max(eps_max, eps)
