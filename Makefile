@@ -30,8 +30,12 @@ test: setup
 test-slurm: setup
 	PY=$(PY) bash tests/cluster/run_slurm.sh
 
+# the step's phases before and after: BENCHMARK_BEFORE is a commit (or a folder) timed beside this
+# checkout; the default is the last commit before the extrapolated Newton step (issue 44)
+BENCHMARK_BEFORE ?= e0e303b
 benchmark: setup
 	$(PY) benchmarks/run.py
+	$(PY) benchmarks/step_phases.py --against $(BENCHMARK_BEFORE)
 
 clean:
 	rm -rf results/* .snakemake

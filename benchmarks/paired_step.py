@@ -1,6 +1,6 @@
 """The steady step of two checkouts side by side: paired runs, alternating, on this machine.
 
-    python benchmarks/paired_step.py OTHER_CHECKOUT [--rpm 8400] [--pairs 5] [--steps 20000] [-o out.json]
+    python benchmarks/paired_step.py OTHER_CHECKOUT_OR_COMMIT [--rpm 8400] [--pairs 5] [--steps 20000] [-o out.json]
 
 Each run is a fresh process with one checkout's ``src`` first on its path (and its own Numba
 cache): the benchmark's case (``run.BASE``: nonlinear supports, Group 1) on the reduced model at
@@ -14,6 +14,7 @@ import argparse
 import json
 import os
 import subprocess
+import tempfile
 import sys
 from pathlib import Path
 
@@ -22,7 +23,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from run import cpu_model, write_json  # noqa: E402
+from run import cpu_model, exported_checkout, write_json  # noqa: E402
 
 CHILD = r"""
 import sys, time, json
@@ -53,17 +54,23 @@ def one_run(checkout: Path, rpm: float, steps: int) -> float:
 
 def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("other", type=Path)
+    ap.add_argument("other", help="another checkout (a folder) or a commit of this repository")
     ap.add_argument("--rpm", type=float, default=8400.0)
     ap.add_argument("--pairs", type=int, default=5)
     ap.add_argument("--steps", type=int, default=20000)
     ap.add_argument("-o", "--output", type=Path)
     args = ap.parse_args(argv)
-    for checkout in (ROOT, args.other):  # compile each one's kernels first, untimed
-        one_run(checkout, args.rpm, 100)
+    with tempfile.TemporaryDirectory() as tmp:
+        return _compare(args, exported_checkout(args.other, Path(tmp)))
+
+
+def _compare(args, checkout: Path) -> dict:
+    """The paired runs of this checkout and ``checkout`` (the other, exported if a commit)."""
+    for path in (ROOT, checkout):  # compile each one's kernels first, untimed
+        one_run(path, args.rpm, 100)
     rows = []
     for k in range(args.pairs):
-        this, other = one_run(ROOT, args.rpm, args.steps), one_run(args.other, args.rpm, args.steps)
+        this, other = one_run(ROOT, args.rpm, args.steps), one_run(checkout, args.rpm, args.steps)
         rows.append(dict(pair=k, this_us=this, other_us=other, ratio=this / other))
     ratio = float(np.median([r["ratio"] for r in rows]))
     print(f"steady step, reduced model, {args.rpm:g} rpm, {cpu_model()} (us per step, median of 5 calls a run)")
@@ -71,7 +78,7 @@ def main(argv=None) -> dict:
     for r in rows:
         print(f"{r['pair']:>4} {r['this_us']:8.3f} {r['other_us']:8.3f} {r['ratio']:7.3f}")
     print(f"median ratio this / other: {ratio:.3f}")
-    result = dict(cpu_model=cpu_model(), rpm=args.rpm, this=str(ROOT), other=str(args.other.resolve()), pairs=rows,
+    result = dict(cpu_model=cpu_model(), rpm=args.rpm, this=str(ROOT), other=str(args.other), pairs=rows,
                   median_ratio=ratio)
     if args.output:
         write_json(result, args.output)

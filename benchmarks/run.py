@@ -425,6 +425,23 @@ def main():
     write_json(res, args.output)
 
 
+def exported_checkout(ref: str, into: Path) -> Path:
+    """A checkout to measure beside this one: ``ref`` itself if it is a folder, else the commit
+    ``ref`` of this repository exported into ``into`` (``git archive``: its ``src``, ``benchmarks``
+    and ``config``), so that ``make benchmark`` needs nothing but the repository's history."""
+    if Path(ref).is_dir():
+        return Path(ref).resolve()
+    try:
+        archive = subprocess.run(["git", "-C", str(ROOT), "archive", "--format=tar", ref, "src", "benchmarks", "config"],
+                                 capture_output=True, check=True).stdout
+    except (subprocess.CalledProcessError, FileNotFoundError) as err:
+        detail = getattr(err, "stderr", b"") or b""
+        raise SystemExit(f"--against {ref}: neither a folder nor a commit of {ROOT} ({detail.decode().strip() or err})")
+    into.mkdir(parents=True, exist_ok=True)
+    subprocess.run(["tar", "-x", "-C", str(into)], input=archive, check=True)
+    return into
+
+
 def write_json(res: dict, path) -> None:
     """Write a benchmark's results (with the machine they were measured on) and say where."""
     out = Path(path)

@@ -1,6 +1,6 @@
 """Whether two checkouts integrate alike: the same steps from the same start, state against state.
 
-    python benchmarks/same_steps.py OTHER_CHECKOUT [--steps 30000] [--tight 1e-13] [-o out.json]
+    python benchmarks/same_steps.py OTHER_CHECKOUT_OR_COMMIT [--steps 30000] [--tight 1e-13] [-o out.json]
 
 Each checkout runs in a fresh process with its own ``src`` first on its path: three operating
 points of the benchmark's case (``run.BASE``: nonlinear supports at 8400 rpm, the same with the
@@ -32,7 +32,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from run import cpu_model, write_json  # noqa: E402
+from run import cpu_model, exported_checkout, write_json  # noqa: E402
 
 CHILD = r"""
 import sys, json
@@ -70,14 +70,20 @@ def one_run(checkout: Path, steps: int, newton_tol: float | None = None) -> dict
 
 def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("other", type=Path)
+    ap.add_argument("other", help="another checkout (a folder) or a commit of this repository")
     ap.add_argument("--steps", type=int, default=30000)
     ap.add_argument("--tight", type=float, default=1e-13,
                     help="the Newton tolerance (m) of the other checkout's reference run")
     ap.add_argument("-o", "--output", type=Path)
     args = ap.parse_args(argv)
-    this, other = one_run(ROOT, args.steps), one_run(args.other, args.steps)
-    tight = one_run(args.other, args.steps, args.tight)
+    with tempfile.TemporaryDirectory() as tmp:
+        return _compare(args, exported_checkout(args.other, Path(tmp)))
+
+
+def _compare(args, checkout: Path) -> dict:
+    """Both checkouts' runs (``checkout``: the other, exported if a commit) and the table."""
+    this, other = one_run(ROOT, args.steps), one_run(checkout, args.steps)
+    tight = one_run(checkout, args.steps, args.tight)
     rows = []
     print(f"{args.steps} steps from the static equilibrium, this checkout against {args.other} ({cpu_model()})")
     print(f"max |difference| of the final positions (m) and velocities (m/s); 'ref': the other checkout at "
@@ -102,7 +108,7 @@ def main(argv=None) -> dict:
                   f"{d['this_reference']:>9.3g} {d['other_reference']:>9.3g} {d['largest']:>9.3g} "
                   f"{str(row['bitwise']):>10}  {row['same_work']}")
     result = dict(cpu_model=cpu_model(), steps=args.steps, tight_newton_tol=args.tight, this=str(ROOT),
-                  other=str(args.other.resolve()), rows=rows)
+                  other=str(args.other), rows=rows)
     if args.output:
         write_json(result, args.output)
     return result
