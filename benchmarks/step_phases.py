@@ -205,6 +205,13 @@ def _operating_point(reduced: bool, rpm: float):
     return s, st, per_step, (time.perf_counter() - t0) / 20000 * 1e6
 
 
+def _link_coordinates(s, x):
+    """The link coordinates ``B^T x`` of a state vector ``x`` (assembly order)."""
+    xb = x[s.step_arrays["perm"]]
+    return np.array([(xb[a] if a >= 0 else 0.0) - (xb[b] if b >= 0 else 0.0)
+                     for a, b in zip(s.step_arrays["dof_a"], s.step_arrays["dof_b"])])
+
+
 def link_solve_in_place(s, st, calls: int) -> tuple:
     """The whole link solve timed in place (module docstring): ``REPLAY_STEPS`` steps of a run from
     ``st`` kept with their link coordinates, each step's linear response recovered as ``r - S g(r)``,
@@ -225,10 +232,7 @@ def link_solve_in_place(s, st, calls: int) -> tuple:
         link_forces(r[k], rd_hat[k] + sc.cv * (r[k] - r_hat[k]), phase, links.kinds, links.params, links.omegas,
                     links.dirs, g, km, dm)
         r_lin[k] = r[k] - S @ g
-    perm = sa["perm"]
-    q0, v0 = st.q[perm], st.v[perm]
-    r0 = np.array([(q0[a] if a >= 0 else 0.0) - (q0[b] if b >= 0 else 0.0) for a, b in zip(sa["dof_a"], sa["dof_b"])])
-    rd0 = np.array([(v0[a] if a >= 0 else 0.0) - (v0[b] if b >= 0 else 0.0) for a, b in zip(sa["dof_a"], sa["dof_b"])])
+    r0, rd0 = _link_coordinates(s, st.q), _link_coordinates(s, st.v)
     link_phases(0.0, links.kinds, links.params, links.omegas, links.angle0, phase)
     g0 = np.zeros(m2)
     link_forces(r0, rd0, phase, links.kinds, links.params, links.omegas, links.dirs, g0, km, dm)
@@ -310,8 +314,7 @@ def link_rows(s, st, per_step: dict, calls: int) -> tuple:
     ``per_step`` work; returns (rows, the link coordinates, the first elements' directions)."""
     sa, L = s.step_arrays, s.links
     m2, nl, S = len(sa["dof_a"]), L.n, sa["S"]
-    q = st.q[sa["perm"]]
-    r = np.array([(q[a] if a >= 0 else 0.0) - (q[b] if b >= 0 else 0.0) for a, b in zip(sa["dof_a"], sa["dof_b"])])
+    r = _link_coordinates(s, st.q)
     rd = np.zeros(m2)
     g, km, dm, phase = np.zeros(m2), np.zeros((nl, 2, 2)), np.zeros((nl, 2, 2)), np.zeros((nl, 2))
     angle0 = np.asarray(st.angles, float)
