@@ -35,7 +35,7 @@ test-slurm: setup
 BENCHMARK_BEFORE ?= e0e303b
 benchmark: setup
 	$(PY) benchmarks/run.py
-	$(PY) benchmarks/step_phases.py --against $(BENCHMARK_BEFORE)
+	$(PY) benchmarks/step_phases.py --against $(BENCHMARK_BEFORE) --figure results/benchmarks/step_phases.png
 
 clean:
 	rm -rf results/* .snakemake

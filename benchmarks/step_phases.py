@@ -2,7 +2,8 @@
 checkout's, and the floor of each phase.
 
     python benchmarks/step_phases.py [--rpm 8400] [--calls 200000] [--json out.json]
-    python benchmarks/step_phases.py --against COMMIT_OR_CHECKOUT [--models reduced]
+    python benchmarks/step_phases.py --against COMMIT_OR_CHECKOUT [--models reduced] [--figure phases.png]
+    python benchmarks/step_phases.py --from-json results/benchmarks/step_phases.json --figure phases.png
 
 Each phase of the generalized-alpha step is timed alone, on the arrays of a settled operating
 point (nonlinear supports, no rub, the paper's Group 1), in a compiled loop of ``--calls`` calls,
@@ -550,6 +551,41 @@ def print_side_by_side(before: dict, after: dict) -> None:
                   f" of the step")
 
 
+def side_by_side_figure(before: dict, after: dict, path: Path) -> None:
+    """Each model's phases (us a step) before and after as paired bars, the floor marked, into ``path``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    models = list(zip(before["models"], after["models"]))
+    fig, axes = plt.subplots(1, len(models), figsize=(7.0 * len(models), 6.5), squeeze=False)
+    for ax, (b, a) in zip(axes[0], models):
+        names = [k for k in dict.fromkeys(list(b["phases"]) + list(a["phases"]))]
+        names += ["sum of the parts", "measured step"]
+        get = lambda m, k: (m["sum_of_phases_us"] if k == "sum of the parts" else m["measured_step_us"]
+                            if k == "measured step" else m["phases"].get(k, {}).get("us_per_step", 0.0))
+        y = np.arange(len(names))[::-1]
+        ax.barh(y + 0.2, [get(b, k) for k in names], height=0.4, color="0.65", label=f"before ({before['checkout']})")
+        ax.barh(y - 0.2, [get(a, k) for k in names], height=0.4, color="tab:blue", label="after (this checkout)")
+        floors = [floor_of(k, a["floor"]) for k in names[:-2]] + [None, a["floor"]["floor_us"]]
+        for yi, f in zip(y, floors):
+            if f is not None:
+                ax.plot([f, f], [yi - 0.45, yi + 0.45], color="k", lw=1.5)
+        ax.plot([], [], color="k", lw=1.5, label="floor (flops and bytes at this core's rates)")
+        ax.set_yticks(y)
+        ax.set_yticklabels([k.strip() for k in names], fontsize=8)
+        ax.set_xlabel("us per step")
+        ax.set_title(f"{a['model']} model, {a['rpm']:g} rpm ({after['cpu']})", fontsize=10)
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=1, fontsize=8, frameon=False)
+        ax.grid(axis="x", alpha=0.3)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    print(f"wrote {path}")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rpm", type=float, default=8400.0, help="reference spool speed, rpm")
@@ -557,7 +593,13 @@ def main(argv=None) -> int:
     ap.add_argument("--models", default="full,reduced", help="comma-separated: full, reduced")
     ap.add_argument("--against", help="another checkout (folder) or a commit of this repository: before and after")
     ap.add_argument("--json", default=str(ROOT / "results" / "benchmarks" / "step_phases.json"), help="JSON output")
+    ap.add_argument("--figure", type=Path, help="with --against: the phases before and after as a PNG")
+    ap.add_argument("--from-json", type=Path, help="redraw --figure from a JSON this script wrote (no measurement)")
     args = ap.parse_args(argv)
+    if args.from_json:
+        res = json.loads(args.from_json.read_text())
+        side_by_side_figure(res["before"], res, args.figure or args.from_json.with_suffix(".png"))
+        return 0
     models = [m.strip() for m in args.models.split(",")]
     bad = [m for m in models if m not in ("full", "reduced")]
     if bad:
@@ -568,6 +610,8 @@ def main(argv=None) -> int:
         print_phases(m, res["cpu"])
     if before:
         print_side_by_side(before, res)
+        if args.figure:
+            side_by_side_figure(before, res, args.figure)
         res = dict(res, before=before)
     out = Path(args.json)
     out.parent.mkdir(parents=True, exist_ok=True)
