@@ -42,8 +42,8 @@ from numba import njit
 from rotorstudy.forces.links import link_forces, link_phases
 from rotorstudy.solver.linear_step import (_add_harmonic_loads, _add_harmonic_response, _block_solve, _fused_history,
                                            _history_product, link_predictors, update_state)
-from rotorstudy.solver.link_solve import (CHECK_EVERY, _affine_product, _lu_solve, _newton_matrix, _residual_sum,
-                                          link_solve, newton_work)
+from rotorstudy.solver.link_solve import (CHECK_EVERY, NewtonOptions, _affine_product, _gather, _lu_solve,
+                                          _newton_matrix, _residual_sum, link_solve, newton_work)
 
 try:  # the extrapolated Newton step (issue 44); an older checkout starts from r_lin + S g_ext
     from rotorstudy.solver.link_solve import extrapolated_newton_predictor, predictor_history
@@ -207,10 +207,12 @@ def _operating_point(reduced: bool, rpm: float):
 
 
 def _link_coordinates(s, x):
-    """The link coordinates ``B^T x`` of a state vector ``x`` (assembly order)."""
-    xb = x[s.step_arrays["perm"]]
-    return np.array([(xb[a] if a >= 0 else 0.0) - (xb[b] if b >= 0 else 0.0)
-                     for a, b in zip(s.step_arrays["dof_a"], s.step_arrays["dof_b"])])
+    """The link coordinates ``B^T x`` of a state vector ``x`` (assembly order), by the kernel's
+    own gather."""
+    sa = s.step_arrays
+    out = np.empty(len(sa["dof_a"]))
+    _gather(np.ascontiguousarray(x[sa["perm"]]), sa["dof_a"], sa["dof_b"], out)
+    return out
 
 
 def link_solve_in_place(s, st, calls: int) -> tuple:
@@ -239,7 +241,6 @@ def link_solve_in_place(s, st, calls: int) -> tuple:
     link_forces(r0, rd0, phase, links.kinds, links.params, links.omegas, links.dirs, g0, km, dm)
     start = np.stack([r0, r0, g0, g0])
     integ = s.case.integration.stepper
-    from rotorstudy.solver.link_solve import NewtonOptions
     newton = NewtonOptions(float(integ.newton_tol), int(integ.newton_max))
     replay = replay_link_solves if "lin_hist" in inspect.signature(link_solve.py_func).parameters else \
         replay_link_solves_forced
