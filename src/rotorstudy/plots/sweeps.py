@@ -196,8 +196,6 @@ def parameter_map_figure(datasets: list, values: list, variants: list, spec: dic
     """
     from matplotlib.patches import Patch
 
-    from ..analysis.regimes import REGIMES
-
     plt = _plt()
     names = list(dict.fromkeys(variants))
     fig, axes = plt.subplots(len(names), 1, figsize=(10, 2.2 + 1.6 * len(names)), sharex=True, squeeze=False)
@@ -207,7 +205,7 @@ def parameter_map_figure(datasets: list, values: list, variants: list, spec: dic
     for ax, name in zip(axes[:, 0], names):
         for ds, value, variant in zip(datasets, values, variants):
             if variant == name:
-                _map_row(ax, ds.isel(branch=0), node, spool, levels.index(value), handles, REGIMES)
+                _map_row(ax, ds.isel(branch=0), node, spool, levels.index(value), handles)
         ax.set_yticks(range(len(levels)), [f"{v:.3g}" for v in levels])
         ax.set_ylim(-0.6, len(levels) - 0.4)
         ax.set_ylabel(spec["parameter"]["label"], fontsize=8)
@@ -235,13 +233,15 @@ def cell_edges(speed: np.ndarray) -> np.ndarray:
     return np.concatenate([[speed[0] - (mid[0] - speed[0])], mid, [speed[-1] + (speed[-1] - mid[-1])]])
 
 
-def _map_row(ax, sel, node: int, spool: str, row: int, handles: dict, regimes) -> None:
+def _map_row(ax, sel, node: int, spool: str, row: int, handles: dict) -> None:
     """One sweep's cells of a parameter map at height ``row``; ``handles`` collects each kind's
     legend style once (label -> ("cell" | "mark", style))."""
+    from ..analysis.regimes import REGIMES
+
     speed = sel[f"rpm_{spool}"].values
     order = np.argsort(speed)
     speed = speed[order]
-    labels = np.array([regimes[int(c)] for c in sel["regime_code"].sel(node=node).values])[order]
+    labels = np.array([REGIMES[int(c)] for c in sel["regime_code"].sel(node=node).values])[order]
     labels = np.where(unsettled(sel)[order], "unsettled", labels)  # no steady state: no regime of it either
     edges = cell_edges(speed)
     for lab in dict.fromkeys(labels):
