@@ -4,7 +4,9 @@
 
 Each checkout runs in a fresh process with its own ``src`` first on its path: three operating
 points of the benchmark's case (``run.BASE``: nonlinear supports at 8400 rpm, the same with the
-rub at 20100 rpm, linear supports with the rub at 20100 rpm; full model), ``--steps`` steps from
+rub at 20100 rpm, linear supports with the rub at 20100 rpm; full model) and two of the study's
+reduced model (the step's fused form: nonlinear supports at 8400 rpm, with the rub at 20100 rpm),
+``--steps`` steps from
 the static equilibrium, no steady-state test. The table gives the largest difference of the final
 positions and velocities (accelerations in the JSON) and whether the states are equal to the bit, and each run's
 Newton work. Two checkouts whose steps agree to the bit differ in a study only by where its
@@ -43,9 +45,12 @@ from rotorstudy.solver import advance, build_system, case_from_dict, start_state
 steps, out = int(sys.argv[2]), sys.argv[3]
 tol = float(sys.argv[4]) if len(sys.argv) > 4 else None
 rub = dict(enabled=True, k_c=1e9)
+reduced = dict(max_frequency=10000.0)  # the study's model (config/config.yaml), the step's fused form
 cases = {"nonlinear supports, 8400 rpm": (dict(BASE), 8400.0),
          "nonlinear supports and rub, 20100 rpm": (dict(BASE, rub=rub), 20100.0),
-         "linear supports and rub, 20100 rpm": (dict(BASE, supports=dict(variant="linear", sfds=[]), rub=rub), 20100.0)}
+         "linear supports and rub, 20100 rpm": (dict(BASE, supports=dict(variant="linear", sfds=[]), rub=rub), 20100.0),
+         "reduced, nonlinear supports, 8400 rpm": (dict(BASE, reduction=reduced), 8400.0),
+         "reduced, nonlinear supports and rub, 20100 rpm": (dict(BASE, rub=rub, reduction=reduced), 20100.0)}
 states, work = {}, {}
 for name, (doc, rpm) in cases.items():
     s = build_system(case_from_dict(doc), rpm)
@@ -88,7 +93,7 @@ def _compare(args, checkout: Path) -> dict:
     print(f"{args.steps} steps from the static equilibrium, this checkout against {args.other} ({cpu_model()})")
     print(f"max |difference| of the final positions (m) and velocities (m/s); 'ref': the other checkout at "
           f"Newton tolerance {args.tight:g} m")
-    print(f"{'operating point':<38} {'quantity':<9} {'this-other':>10} {'this-ref':>9} {'other-ref':>9} {'largest':>9} "
+    print(f"{'operating point':<48} {'quantity':<9} {'this-other':>10} {'this-ref':>9} {'other-ref':>9} {'largest':>9} "
           f"{'to the bit':>10}  work alike")
     for name in this["states"]:
         a, b, c = (np.asarray(x["states"][name]) for x in (this, other, tight))
@@ -104,7 +109,7 @@ def _compare(args, checkout: Path) -> dict:
         rows.append(row)
         for quantity in ("position", "velocity"):
             d = row[quantity]
-            print(f"{name if quantity == 'position' else '':<38} {quantity:<9} {d['this_other']:>10.3g} "
+            print(f"{name if quantity == 'position' else '':<48} {quantity:<9} {d['this_other']:>10.3g} "
                   f"{d['this_reference']:>9.3g} {d['other_reference']:>9.3g} {d['largest']:>9.3g} "
                   f"{str(row['bitwise']):>10}  {row['same_work']}")
     result = dict(cpu_model=cpu_model(), steps=args.steps, tight_newton_tol=args.tight, this=str(ROOT),
