@@ -1,12 +1,15 @@
 """The link solve's starting point, the extrapolated Newton step (:mod:`rotorstudy.solver.link_solve`):
 the kernel against its readable twin, and what it is for, measured on the paper's engine: a start
 an order of magnitude closer to the step's solution than the linear response to the extrapolated
-forces, so that most steps converge after one update with one evaluation."""
+forces, so that most steps converge after one update with one evaluation. And the step's link
+predictors, which take the last step's link loads from the same link equation
+(:func:`~rotorstudy.solver.linear_step.link_predictors_after_solve`), against the product with ``S``."""
 import numpy as np
 import pytest
 
 from rotorstudy.forces.links import link_forces, link_phases
 from rotorstudy.solver import advance, build_system, case_from_dict, start_state
+from rotorstudy.solver.linear_step import link_predictors, link_predictors_after_solve
 from rotorstudy.solver.link_solve import (_newton_matrix, extrapolated_newton_predictor,
                                           extrapolated_newton_predictor_reference, predictor_history)
 from rotorstudy.solver.stepping import run_inputs
@@ -59,6 +62,31 @@ def test_extrapolated_newton_predictor_matches_its_twin(have_jac):
     np.testing.assert_allclose(start, np.stack([r - S @ g] * 2), rtol=1e-12, atol=1e-20)
     extrapolated_newton_predictor(r, r, r_lin, start, jac, piv, False, out)  # from rest: r_lin + S g
     np.testing.assert_allclose(out, r_lin + S @ g, rtol=1e-9, atol=1e-9 * np.abs(out).max())
+
+
+@pytest.mark.parametrize("fused", [True, False])
+def test_link_predictors_after_a_solve_take_s_g0_from_its_link_equation(fused):
+    """On the reduced paper engine's link table: ``r_lin`` from the last step's solution and linear
+    response, ``B^T q_lin + c_g (r0 - r_lin0)``, against ``B^T q_lin + S c_g g0``: they differ by
+    exactly ``c_g`` times the residual the last step left, ``r0 - r_lin0 - S g0``; the Newmark
+    predictors, and the sparse form (whose link loads are in its right-hand side), to the bit."""
+    s = build_system(case_from_dict(PAPER), 8400.0)
+    _, _, links = run_inputs(s, start_state(s).angles)
+    rng = np.random.default_rng(11)
+    m2, c_g = links.S.shape[0], s.step_arrays["scheme"].af * s.step_arrays["scheme"].inv1f
+    q_lin, q_hat, v_hat = (rng.normal(size=s.n) * 1e-5 for _ in range(3))
+    g0, lin_hist = rng.normal(size=m2) * 1e3, rng.normal(size=(2, m2)) * 1e-5
+    left = rng.normal(size=m2) * 1e-11  # the last step's link residual, of the Newton tolerance's order
+    r0 = lin_hist[0] + links.S @ g0 + left
+    exact, settled = ([np.empty(m2) for _ in range(3)] for _ in range(2))
+    link_predictors(links, fused, q_lin, q_hat, v_hat, c_g * g0, *exact)
+    link_predictors_after_solve(links, fused, q_lin, q_hat, v_hat, c_g, r0, lin_hist, *settled)
+    np.testing.assert_array_equal(settled[1], exact[1])
+    np.testing.assert_array_equal(settled[2], exact[2])
+    if fused:
+        np.testing.assert_allclose(settled[0] - exact[0], c_g * left, rtol=1e-4, atol=1e-19)
+    else:
+        np.testing.assert_array_equal(settled[0], exact[0])
 
 
 @pytest.fixture(scope="module")

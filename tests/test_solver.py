@@ -341,23 +341,28 @@ def test_static_equilibrium_balances_the_forces_and_centres_the_rub(doc):
                          ids=["nonlinear-supports", "linear-supports"])
 def test_fused_and_sparse_linear_parts_give_the_same_step(doc):
     """The two forms of the step's linear part (sparse history product and block solve, or two
-    dense block products with A^-1 M and A^-1 Ct) are the same arithmetic reordered: 400 steps from
-    the static equilibrium agree to rounding, gravity, unbalances and links included. Rounding
+    dense block products with A^-1 M and A^-1 Ct) are the same arithmetic reordered, but for where
+    the fused form takes the last step's link loads from: that step's link equation
+    (:func:`~rotorstudy.solver.linear_step.link_predictors_after_solve`), which holds to the
+    Newton tolerance. So, with the link equations solved to 1e-16 m, 400 steps from the static
+    equilibrium agree to rounding, gravity, unbalances and links included. Rounding
     differences grow where the rings rattle in their clearance, so "to rounding" is measured on
     the system itself: the sparse form from a start moved by 1e-15 of itself, times ten, in the
     most sensitive of three directions of that move (how much a perturbation grows depends on its
     direction: one direction alone gave 1.7e-13 m in one full-suite run, within 1.3 % of the
-    fused form's difference, and 3e-12 m run alone)."""
+    fused form's difference, and 3e-12 m run alone). At the case's own tolerance the two forms
+    differ by less than that tolerance moves the sparse form itself (measured: 0.50 and 0.31 of it,
+    nonlinear and linear supports; allowed: twice)."""
     from rotorstudy.solver import set_time_step
 
-    def run(fused, pattern=None):
+    def run(fused, pattern=None, tol=1e-16):
         s = build_system(case_from_dict(doc), 21000.0)
         set_time_step(s, s.steps_per_revolution, fused=fused)
         assert (s.step_arrays["blk_hist"].shape[0] > 0) == fused
         st = start_state(s)
         if pattern is not None:
             st.q *= 1.0 + 1e-15 * pattern(np.arange(st.q.size))
-        advance(s, st, 400)
+        advance(s, st, 400, newton_tol=tol)
         return st
 
     sparse, fused = run(False), run(True)
@@ -367,6 +372,8 @@ def test_fused_and_sparse_linear_parts_give_the_same_step(doc):
     dv = max(np.abs(n.v - sparse.v).max() for n in nudged)
     assert np.abs(fused.q - sparse.q).max() < max(1e-9 * moved, 10 * dq)
     assert np.abs(fused.v - sparse.v).max() < max(1e-8 * speed, 10 * dv)
+    own_sparse, own_fused = run(False, tol=None), run(True, tol=None)
+    assert np.abs(own_fused.q - own_sparse.q).max() < 2.0 * np.abs(own_sparse.q - sparse.q).max()
 
 
 def test_fused_history_kernels_match_dense_linear_algebra(paper_system_short):

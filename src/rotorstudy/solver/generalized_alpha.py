@@ -44,8 +44,8 @@ import numpy as np
 from numba import njit
 
 from ..forces.links import link_forces, link_phases
-from .linear_step import (_BLAS_BLOCK, _block_solve, _block_solve_blas, _effective_product, link_predictors,
-                          linear_response_fused, linear_rhs, update_state)
+from .linear_step import (_BLAS_BLOCK, _block_solve, _block_solve_blas, _effective_product,
+                          link_predictors_after_solve, linear_response_fused, linear_rhs, update_state)
 from .link_solve import (BOUND_EXCEEDED, CHECK_EVERY, NEWTON_FAILED, NONFINITE, OK, SFD_CONTACT, NewtonOptions,
                          _gather, link_solve, newton_work, predictor_history)
 from .tangent import tangent_start, tangent_step, tangent_work
@@ -201,7 +201,8 @@ def generalized_alpha_run(q, v, a, t0, sc, n_steps, linear, loads, links, record
                 _block_solve_blas(blk_start, blk_inv, rhs, q_lin, xb, yb)
             else:
                 _block_solve(blk_start, blk_inv, rhs, q_lin)
-        link_predictors(links, fused, q_lin, q_hat, v_hat, g_scaled, r_lin, r_hat, rd_hat)
+        link_predictors_after_solve(links, fused, q_lin, q_hat, v_hat, sc.af * sc.inv1f, r, lin_hist, r_lin, r_hat,
+                                    rd_hat)
         link_phases(t1, kinds, params, omegas, angle0, phase)
         status, updates, evals, facts, eps = link_solve(r, r_prev, r_lin, lin_hist, r_hat, rd_hat, sc.cv, links, g,
                                                         phase, newton, nw, memory)

@@ -1,7 +1,8 @@
 """The linear part of a step of the generalized-alpha family (:mod:`.schemes`): the step's operators, built once per speed,
 the kernels that give ``q_lin = A^-1 rhs`` each step (:mod:`rotorstudy.solver.generalized_alpha`),
 and the step's linear phases around the link solve (:func:`link_predictors`,
-:func:`update_state`), which the exact tangent of a step (:mod:`.tangent`) runs too.
+:func:`update_state`), which the exact tangent of a step (:mod:`.tangent`) runs too; the step itself
+takes its link predictors from the last step's link equation (:func:`link_predictors_after_solve`).
 
 Two forms give the same step. The sparse form: the history ``rhs`` by one pass over the common
 sparse pattern of ``M``, ``Ct`` and ``A`` (:func:`history_operator`), then ``A^-1 rhs`` by the
@@ -328,6 +329,24 @@ def link_predictors(links, fused, q_lin, q_hat, v_hat, g_scaled, r_lin, r_hat, r
     _gather(q_lin, links.dof_a, links.dof_b, r_lin)
     if fused:
         _affine_product(r_lin, links.S, g_scaled, r_lin)
+    _gather(q_hat, links.dof_a, links.dof_b, r_hat)
+    _gather(v_hat, links.dof_a, links.dof_b, rd_hat)
+
+
+@njit(cache=True, _nrt=False)
+def link_predictors_after_solve(links, fused, q_lin, q_hat, v_hat, c_g, r0, lin_hist, r_lin, r_hat, rd_hat):
+    """:func:`link_predictors` for a step that follows a solved one: the fused form's ``S c_g g0``
+    (``c_g = alpha_f / (1 - alpha_f)``) from the last step's own link equation,
+    ``S g0 = r0 - r_lin0`` (its solution ``r0`` and linear response ``r_lin0 = lin_hist[0]``, the
+    link solve's history, m), instead of a product with ``S``. The link solve leaves that equation's residual below its tolerance, so
+    ``r_lin`` moves by at most ``c_g`` times it; the step's state ``q1 = q_lin + P g1 + c_g P g0``
+    keeps the exact forces. The same identity gives the Newton predictor its history
+    (:func:`~.link_solve.extrapolated_newton_predictor`); at a run's start, where that history
+    is ``r0 - S g0`` (:func:`~.link_solve.predictor_history`), it is exact."""
+    _gather(q_lin, links.dof_a, links.dof_b, r_lin)
+    if fused:
+        for i in range(r_lin.shape[0]):
+            r_lin[i] += c_g * (r0[i] - lin_hist[0, i])
     _gather(q_hat, links.dof_a, links.dof_b, r_hat)
     _gather(v_hat, links.dof_a, links.dof_b, rd_hat)
 
