@@ -41,10 +41,14 @@ from numba import njit
 
 from rotorstudy.forces.links import link_forces, link_phases
 from rotorstudy.solver.linear_step import (_add_harmonic_loads, _add_harmonic_response, _block_solve, _fused_history,
-                                           _history_product, link_predictors_after_solve, update_state)
+                                           _history_product, link_predictors, update_state)
 from rotorstudy.solver.link_solve import (CHECK_EVERY, NewtonOptions, _affine_product, _gather, _lu_solve,
                                           _newton_matrix, _residual_sum, link_solve, newton_work)
 
+try:  # the step's link predictors from the last step's link equation; an older checkout's multiply by S
+    from rotorstudy.solver.linear_step import link_predictors_after_solve
+except ImportError:
+    link_predictors_after_solve = None
 try:  # the extrapolated Newton step (issue 44); an older checkout starts from r_lin + S g_ext
     from rotorstudy.solver.link_solve import extrapolated_newton_predictor, predictor_history
 except ImportError:
@@ -100,6 +104,12 @@ def loop_harmonic_sparse(k, rhs, exc_dofs, exc_amp, exc_omega, exc_phase):
 def loop_link_predictors(k, links, fused, q_lin, q_hat, v_hat, c_g, r0, lin_hist, r_lin, r_hat, rd_hat):
     for _ in range(k):
         link_predictors_after_solve(links, fused, q_lin, q_hat, v_hat, c_g, r0, lin_hist, r_lin, r_hat, rd_hat)
+
+
+@njit
+def loop_link_predictors_by_s(k, links, fused, q_lin, q_hat, v_hat, g_scaled, r_lin, r_hat, rd_hat):
+    for _ in range(k):
+        link_predictors(links, fused, q_lin, q_hat, v_hat, g_scaled, r_lin, r_hat, rd_hat)
 
 
 @njit
@@ -291,8 +301,11 @@ def linear_rows(s, st, calls: int) -> dict:
         t = _timed(loop_harmonic_sparse, calls, out, loads.exc_dofs, loads.exc_amp, loads.exc_omega, loads.exc_phase)
         rows["unbalance loads (two instants)"] = _row(t / calls * 1e6, 1.0)
     vecs = [np.full(m2, 1e-7) for _ in range(4)]  # link-coordinate work vectors
-    t = _timed(loop_link_predictors, calls, links, fused, out, out, out, 0.5, vecs[0], np.full((2, m2), 1e-7),
-               *vecs[1:])
+    if link_predictors_after_solve is not None:
+        t = _timed(loop_link_predictors, calls, links, fused, out, out, out, 0.5, vecs[0], np.full((2, m2), 1e-7),
+                   *vecs[1:])
+    else:
+        t = _timed(loop_link_predictors_by_s, calls, links, fused, out, out, out, *vecs)
     rows["link predictors (gathers, S g0)"] = _row(t / calls * 1e6, 1.0)
     q_hat, v_hat, uw2, uw_rows2 = np.zeros(n), np.zeros(n), np.zeros((n, 2)), np.zeros((2, n))
     sc = sa["scheme"]
