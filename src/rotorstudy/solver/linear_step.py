@@ -251,9 +251,8 @@ def harmonic_columns(blk_inv, starts, exc_dofs):
 def _fused_history(starts, blocks, uw, q, c_q, q_force, out):
     """``out = H_M u' + H_C w' - c_q q0 + q_force`` by blocks (:func:`fused_history_operator`);
     ``uw`` holds ``u'`` and ``w'`` as rows (2, n), so that both products are unit-stride.
-    Four rows at a time: each load of ``u'`` and ``w'`` serves four rows (one row at a time 0.97 us
-    on the reduced paper engine, two 0.70 us, AMD EPYC; four: the step 3 % shorter than with two,
-    median of 16 paired runs)."""
+    Two rows at a time: each load of ``u'`` and ``w'`` serves two rows (0.97 -> 0.70 us on the
+    reduced paper engine, AMD EPYC)."""
     for b in range(starts.shape[0] - 1):
         s0 = starts[b]
         nb = starts[b + 1] - s0
@@ -261,40 +260,26 @@ def _fused_history(starts, blocks, uw, q, c_q, q_force, out):
         hc = blocks[b, 1]
         u = uw[0, s0:s0 + nb]
         w = uw[1, s0:s0 + nb]
-        i = 0
-        while i + 4 <= nb:
+        for i in range(0, nb - 1, 2):
             m0 = hm[i]
             c0 = hc[i]
             m1 = hm[i + 1]
             c1 = hc[i + 1]
-            m2 = hm[i + 2]
-            c2 = hc[i + 2]
-            m3 = hm[i + 3]
-            c3 = hc[i + 3]
             a0 = 0.0
             a1 = 0.0
-            a2 = 0.0
-            a3 = 0.0
             for j in range(nb):
-                uj = u[j]
-                wj = w[j]
-                a0 += m0[j] * uj + c0[j] * wj
-                a1 += m1[j] * uj + c1[j] * wj
-                a2 += m2[j] * uj + c2[j] * wj
-                a3 += m3[j] * uj + c3[j] * wj
+                a0 += m0[j] * u[j] + c0[j] * w[j]
+                a1 += m1[j] * u[j] + c1[j] * w[j]
             out[s0 + i] = a0 - c_q * q[s0 + i] + q_force[s0 + i]
             out[s0 + i + 1] = a1 - c_q * q[s0 + i + 1] + q_force[s0 + i + 1]
-            out[s0 + i + 2] = a2 - c_q * q[s0 + i + 2] + q_force[s0 + i + 2]
-            out[s0 + i + 3] = a3 - c_q * q[s0 + i + 3] + q_force[s0 + i + 3]
-            i += 4
-        while i < nb:
+        if nb % 2 == 1:
+            i = nb - 1
             m0 = hm[i]
             c0 = hc[i]
             a0 = 0.0
             for j in range(nb):
                 a0 += m0[j] * u[j] + c0[j] * w[j]
             out[s0 + i] = a0 - c_q * q[s0 + i] + q_force[s0 + i]
-            i += 1
 
 
 @njit(cache=True, _nrt=False)
