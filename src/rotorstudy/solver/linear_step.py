@@ -338,11 +338,12 @@ def link_predictors_after_solve(links, fused, q_lin, q_hat, v_hat, c_g, r0, lin_
     """:func:`link_predictors` for a step that follows a solved one: the fused form's ``S c_g g0``
     (``c_g = alpha_f / (1 - alpha_f)``) from the last step's own link equation,
     ``S g0 = r0 - r_lin0`` (its solution ``r0`` and linear response ``r_lin0 = lin_hist[0]``, the
-    link solve's history, m), instead of a product with ``S``. The link solve leaves that equation's residual below its tolerance, so
-    ``r_lin`` moves by at most ``c_g`` times it; the step's state ``q1 = q_lin + P g1 + c_g P g0``
-    keeps the exact forces. The same identity gives the Newton predictor its history
-    (:func:`~.link_solve.extrapolated_newton_predictor`); at a run's start, where that history
-    is ``r0 - S g0`` (:func:`~.link_solve.predictor_history`), it is exact."""
+    link solve's history, m), instead of a product with ``S``. The link solve leaves that
+    equation's residual of the order of its tolerance, and ``r_lin`` moves by ``c_g`` times it; the
+    step's state ``q1 = q_lin + P g1 + c_g P g0`` keeps the exact forces. The same identity gives
+    the Newton predictor its history (:func:`~.link_solve.extrapolated_newton_predictor`); at a
+    run's start, where that history is ``r0 - S g0`` (:func:`~.link_solve.predictor_history`), it
+    is exact."""
     _gather(q_lin, links.dof_a, links.dof_b, r_lin)
     if fused:
         for i in range(r_lin.shape[0]):
