@@ -136,8 +136,8 @@ def test_the_extrapolated_newton_step_starts_ten_times_closer(settled_links):
 
 
 def test_the_kernel_solves_most_steps_with_one_evaluation(settled_links):
-    """The kernel's Newton work at that point (with its kept, older Newton matrix): 1.37 link
-    evaluations, 1.28 updates and 0.15 factorizations a step (2f28d7e; 1.40, 1.29 and 0.16 before
+    """The kernel's Newton work at that point (with its kept, older Newton matrix): 1.38 link
+    evaluations, 1.28 updates and 0.16 factorizations a step (c6870ba; 1.40, 1.29 and 0.16 before
     the link predictors took S g0 from the link equation, 8a759b6), against 2.20, 1.95 and 0.42 from the
     linear response (e0e303b, AMD EPYC); the bounds leave room for another CPU's rounding."""
     work = settled_links["work"]
