@@ -390,9 +390,23 @@ def test_a_motion_steady_from_its_first_step_ends_at_the_tests_least_steps():
     first, state = run_operating_point(system)
     assert first.settling.verdict == "settled"
     assert first.work["steps"] > first.settling.least_steps == plan.least_steps("settled") > plan.record
-    on, _ = run_operating_point(system, state)
+    tested = []  # the transient (revolutions) at each test the run makes
+    on, _ = run_operating_point(system, state.copy(),
+                                progress=lambda tr, cap, orbit, stats: np.isfinite(orbit) and tested.append(tr))
     assert on.settling.verdict == "settled"
     assert on.work["steps"] == on.settling.least_steps == plan.least_steps("settled")
+    # the plan's schedule is the run's: every test at its point, the last where the run ended
+    points = [done for done, _ in plan.test_points() if done <= on.work["steps"]]
+    assert np.allclose(tested, [(d - plan.record) / system.steps_per_revolution for d in points])
+    assert points[-1] == on.work["steps"]
+    # a decay time that puts the planned lag's first test after the record (0.2 s: a lag of 18432
+    # steps against a record of 12288) leaves the steady motion to the early tests, over the least
+    # lag with its residuals scaled by the lag's share of the decay: it settles there, and its least
+    # steps say so (they counted from the planned first test, 22528 steps, 9216 too many)
+    slow = settling_plan(system, decay_time=0.2)
+    early, _ = run_operating_point(system, state.copy(), decay_time=0.2)
+    assert early.settling.verdict == "settled"
+    assert early.work["steps"] == early.settling.least_steps == slow.least_steps("settled") < slow.first
     capped, _ = run_operating_point(system, max_transient_revolutions=1.0)
     assert capped.settling.verdict == "unsettled"
     assert capped.work["steps"] == capped.settling.least_steps

@@ -7,8 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from .state import Record, Settling, State, start_state
-from .steady_state import (_Plan, _verdict, coordinate_residuals, lag_share, observed_decay, settle_measures,
-                           settling_plan)
+from .steady_state import SteadyStateTests, _Plan, coordinate_residuals, settle_measures, settling_plan
 from .stepping import WORK_COUNTS, Advanced, advance
 from .system import System
 
@@ -130,15 +129,16 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
                      plan.max_transient / system.steps_per_revolution, float("nan"), float("nan"))
         if chaotic:
             verdict = "chaotic_state"
-    tests = _Tests(plan, tol, len(nodes))
+    tests = SteadyStateTests(plan, tol)
+    measure = _measures_of(hist, plan.window, len(nodes))
     while verdict != "chaotic_state":
-        n = _steps_to_next_test(plan, recorded)
+        n = plan.steps_to_next_test(recorded)
         rec_q, rec_v, newton, _, rec_eps, *_ = count(advance(system, state, n, dofs))
         newton_total += newton * n
         done += n
         recorded += n
         hist.append(rec_q, rec_v, rec_eps)
-        found, residual, stat_residual, lag = tests.judge(done, recorded, hist)
+        found, residual, stat_residual, lag = tests.judge(done, recorded, measure)
         transient = done - plan.record
         if progress is not None:
             progress(max(transient, 0) / system.steps_per_revolution,
@@ -161,65 +161,6 @@ def run_operating_point(system: System, state: State | None = None, record_nodes
     s.statistics_residual = stat_residual
     s.lag_revolutions = lag / system.steps_per_revolution
     return _steady_record(system, state, hist, plan.record, dofs, s, newton_total / max(done, 1), work), state
-
-
-class _Tests:
-    """The steady-state tests of one run and their verdict (:meth:`judge`, one per test)."""
-
-    def __init__(self, plan: _Plan, tol: float, n_nodes: int):
-        self.plan, self.tol, self.n_nodes = plan, tol, n_nodes
-        self.tests = []  # (steps done, orbit residual, statistics residual, window levels) of every verdict test
-        self.early = []  # (steps done, largest residual) of the tests before the lag the rules need is recorded
-        self.previous_passed = False
-
-    @property
-    def tested(self) -> bool:
-        return bool(self.tests or self.early)
-
-    def judge(self, done: int, recorded: int, hist: "_History") -> tuple:
-        """The test after ``done`` steps at the speed (``recorded`` of them in ``hist``):
-        ``(verdict or None, orbit residual, statistics residual, lag)``. The lag is the one the
-        rules need (:meth:`~.steady_state._Plan.lag_at`, with the run's own decay where faster
-        than the linearised engine's, :func:`~.steady_state.observed_decay`) once it is
-        recorded; before, the least lag grown with the run (an early test: settled, or
-        nothing). Residuals over a lag shorter than the decay time count in proportion
-        (:func:`~.steady_state.lag_share`)."""
-        plan, tol = self.plan, self.tol
-        recent = [(d, r) for d, r in self.early + [(d, max(o, st)) for d, o, st, _ in self.tests] if d >= done // 2]
-        tau = observed_decay([d for d, _ in recent], [r for _, r in recent], tol)
-        needed = plan.lag_at(done, tau)
-        verdict_test = recorded >= plan.first or (np.isfinite(tau) and needed <= recorded - plan.window)
-        lag = plan.lag_unit * (min(needed if verdict_test else max(plan.min_lag, plan.grown_lag(done)),
-                                   recorded - plan.window) // plan.lag_unit)
-        lag = max(plan.min_lag, lag)
-        level = np.empty(3 * 2 * self.n_nodes)
-        orbit, stats = settle_measures(hist.last(lag + plan.window)[0], plan.window, lag, self.n_nodes, level)
-        share = lag_share(lag, min(plan.decay, tau))
-        orbit_n, stats_n = orbit / share, stats / share
-        found = None
-        tested = done - plan.record >= plan.min_transient
-        if verdict_test:
-            if tested:
-                found = _verdict(self.tests, done, orbit_n, stats_n, level, plan, tol, self.previous_passed)
-            self.tests.append((done, orbit_n, stats_n, level))
-        else:
-            self.early.append((done, max(orbit, stats)))
-            if orbit_n <= tol and stats_n <= tol and self.previous_passed and tested:
-                found = "settled"
-        self.previous_passed = orbit_n <= tol and stats_n <= tol
-        return found, orbit, stats, lag
-
-
-def _steps_to_next_test(plan: _Plan, recorded: int) -> int:
-    """Steps from ``recorded`` recorded steps to the next test: every ``check`` steps from the
-    planned first test (``plan.first``: its lag and window recorded) on, and before it, on the
-    same grid back to the first point where a record and the least lag are recorded
-    (early tests: residuals over a shorter lag, which give no verdict but show how fast the run
-    itself decays, :func:`~.steady_state.observed_decay`)."""
-    if recorded >= plan.first:
-        return plan.check
-    lo = max(recorded + 1, plan.record, plan.min_lag + plan.window)
-    return plan.first - max((plan.first - lo) // plan.check, 0) * plan.check - recorded
 
 
 def _chaos_test(system: System, state: State, plan: _Plan, done: int, dofs: list, hist: _History, count) -> tuple:
@@ -257,6 +198,17 @@ def _chaos_test(system: System, state: State, plan: _Plan, done: int, dofs: list
         keep(advance(system, state, rest, dofs))
         chaotic = _nodes_do_not_repeat(hist, plan, n_nodes, tol)
     return taken[0], taken[1], lyap, chaotic
+
+
+def _measures_of(hist: _History, window: int, n_nodes: int):
+    """``measure(lag)`` for :meth:`~.steady_state.SteadyStateTests.judge`: the orbit and
+    statistics residuals of the recorded nodes' last ``window`` samples in ``hist`` against those
+    ``lag`` earlier, and that window's levels (:func:`~.steady_state.settle_measures`)."""
+    def measure(lag: int) -> tuple:
+        level = np.empty(3 * 2 * n_nodes)
+        orbit, stats = settle_measures(hist.last(lag + window)[0], window, lag, n_nodes, level)
+        return orbit, stats, level
+    return measure
 
 
 def _nodes_do_not_repeat(hist: _History, plan: _Plan, n_nodes: int, tol: float) -> bool:

@@ -104,42 +104,56 @@ class _Plan:
         test after ``done`` steps, whatever the decay time."""
         return min(self.lag_unit * math.ceil(done / LAG_GROWTH / self.lag_unit - 1e-9), self.max_lag)
 
-    def test_steps(self):
-        """The steps done at the speed at each steady-state test of :func:`run_operating_point`,
-        in order, up to the cap, when the chaos test (if planned) does not end the run: the
-        first after ``min_transient`` (and the chaos test) when the record and the lag are
-        filled, then one every ``check`` steps."""
+    def steps_to_next_test(self, recorded: int) -> int:
+        """Steps from ``recorded`` recorded steps to the next test: every ``check`` steps from the
+        planned first test (:attr:`first`: its lag and window recorded) on, and before it, on the
+        same grid back to the first point where a record and the least lag are recorded
+        (early tests: residuals over a shorter lag, which can say settled but nothing else, and
+        show how fast the run itself decays, :func:`observed_decay`)."""
+        if recorded >= self.first:
+            return self.check
+        lo = max(recorded + 1, self.record, self.min_lag + self.window)
+        return self.first - max((self.first - lo) // self.check, 0) * self.check - recorded
+
+    def test_points(self):
+        """``(steps done at the speed, steps recorded)`` at each steady-state test of
+        :func:`~.operating_point.run_operating_point`, early ones included, in order up to the
+        cap, when the chaos test (if planned) does not end the run: the schedule of
+        :meth:`steps_to_next_test` from the end of ``min_transient`` (or of the chaos test)."""
         recorded = self.chaos_start - self.min_transient + self.chaos_steps if self.chaos_start >= 0 else 0
-        done = self.min_transient + (self.first if recorded < self.first else recorded + self.check)
+        done = self.min_transient + recorded
         while True:
-            yield done
+            n = self.steps_to_next_test(recorded)
+            done += n
+            recorded += n
+            yield done, recorded
             if done - self.record >= self.max_transient:
                 return
-            done += self.check
 
     def least_steps(self, verdict: str) -> int:
-        """The fewest steps at the speed after which :func:`run_operating_point` can end with
-        ``verdict``: the test's own minimum, which a motion at its steady state from the speed's
-        first step reaches (a transient adds to it). Settled: its residuals pass at the first
-        two tests; steady_irregular: residuals above the tolerance that never change and window
-        levels that never move, given to :func:`_verdict` at every test; chaotic_state: the chaos
-        test and the record after its start; unsettled: the cap. -1 where the plan cannot give
-        the verdict (chaotic_state without a chaos test, steady_irregular before the cap)."""
+        """The fewest steps at the speed after which :func:`~.operating_point.run_operating_point`
+        can end with ``verdict``: the test's own minimum, which a motion at its steady state from
+        the speed's first step reaches (a transient adds to it). The run's own tests
+        (:class:`SteadyStateTests`, on the schedule of :meth:`test_points`) are given residuals
+        that never change: zero (settled: at the second test, early or not, after
+        ``min_transient``), or above the tolerance with window levels that never move
+        (steady_irregular: the first verdict test whose horizons are filled); chaotic_state: the
+        chaos test and the record after its start; unsettled: the cap. -1 where the plan cannot
+        give the verdict (chaotic_state without a chaos test, steady_irregular before the cap)."""
         if verdict == "chaotic_state":
             return self.chaos_start + max(self.record, self.chaos_steps) if self.chaos_start >= 0 else -1
         if verdict not in ("settled", "steady_irregular", "unsettled"):
             raise ValueError(f"verdict {verdict!r}: allowed: one of {', '.join(VERDICTS)}")
-        # residuals of 0 (pass) or 1 (fail) against a tolerance between them; levels that never move
-        residual = 0.0 if verdict == "settled" else 1.0
-        level = np.zeros(1)
-        tests = []
-        done = -1
-        for done in self.test_steps():
-            if verdict != "unsettled" and done - self.record >= self.min_transient:
-                if _verdict(tests, done, residual, residual, level, self, 0.5) == verdict:
-                    return done
-            tests.append((done, residual, residual, level))
-        return done if verdict == "unsettled" else -1
+        if verdict == "unsettled":
+            return max(done for done, _ in self.test_points())
+        residual = 0.0 if verdict == "settled" else 1.0  # against a tolerance of 0.5
+        level = np.zeros(6)  # one node's window levels, never moving
+        tests = SteadyStateTests(self, 0.5)
+        for done, recorded in self.test_points():
+            found = tests.judge(done, recorded, lambda lag: (residual, residual, level))[0]
+            if found is not None:
+                return done if found == verdict else -1
+        return -1
 
     @property
     def max_lag(self) -> int:
@@ -481,3 +495,55 @@ def _verdict(tests: list, done: int, orbit: float, stats: float, level, plan: _P
             and not drifting(times, [lv for *_, lv in span] + [level], tol)):
         return "steady_irregular"
     return None
+
+
+class SteadyStateTests:
+    """The steady-state tests of one run and their verdict, one :meth:`judge` per test of the
+    plan's schedule (:meth:`_Plan.test_points`): which lag each test compares over, how its
+    residuals count and what verdict they give. The residuals themselves come from the caller
+    (:func:`~.operating_point.run_operating_point` measures the recorded nodes;
+    :meth:`_Plan.least_steps` gives constant ones), so that the run and its least steps follow
+    one set of rules."""
+
+    def __init__(self, plan: _Plan, tol: float):
+        self.plan, self.tol = plan, tol
+        self.tests = []  # (steps done, orbit residual, statistics residual, window levels) of every verdict test
+        self.early = []  # (steps done, largest residual) of the tests before the lag the rules need is recorded
+        self.previous_passed = False
+
+    @property
+    def tested(self) -> bool:
+        return bool(self.tests or self.early)
+
+    def judge(self, done: int, recorded: int, measure) -> tuple:
+        """The test after ``done`` steps at the speed, ``recorded`` of them recorded:
+        ``(verdict or None, orbit residual, statistics residual, lag)``, ``measure(lag)`` giving
+        the orbit and statistics residuals over ``lag`` steps and the last window's levels
+        (:func:`settle_measures`). The lag is the one the rules need (:meth:`_Plan.lag_at`,
+        with the run's own decay where faster than the linearised engine's,
+        :func:`observed_decay`) once it is recorded; before, the least lag grown with the run
+        (an early test: settled, or nothing). Residuals over a lag shorter than the decay time
+        count in proportion (:func:`lag_share`)."""
+        plan, tol = self.plan, self.tol
+        recent = [(d, r) for d, r in self.early + [(d, max(o, st)) for d, o, st, _ in self.tests] if d >= done // 2]
+        tau = observed_decay([d for d, _ in recent], [r for _, r in recent], tol)
+        needed = plan.lag_at(done, tau)
+        verdict_test = recorded >= plan.first or (np.isfinite(tau) and needed <= recorded - plan.window)
+        lag = plan.lag_unit * (min(needed if verdict_test else max(plan.min_lag, plan.grown_lag(done)),
+                                   recorded - plan.window) // plan.lag_unit)
+        lag = max(plan.min_lag, lag)
+        orbit, stats, level = measure(lag)
+        share = lag_share(lag, min(plan.decay, tau))
+        orbit_n, stats_n = orbit / share, stats / share
+        found = None
+        tested = done - plan.record >= plan.min_transient
+        if verdict_test:
+            if tested:
+                found = _verdict(self.tests, done, orbit_n, stats_n, level, plan, tol, self.previous_passed)
+            self.tests.append((done, orbit_n, stats_n, level))
+        else:
+            self.early.append((done, max(orbit, stats)))
+            if orbit_n <= tol and stats_n <= tol and self.previous_passed and tested:
+                found = "settled"
+        self.previous_passed = orbit_n <= tol and stats_n <= tol
+        return found, orbit, stats, lag
