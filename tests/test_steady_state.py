@@ -417,6 +417,63 @@ def test_a_motion_steady_from_its_first_step_ends_at_the_tests_least_steps():
         plan.least_steps("diverged")
 
 
+def _first_verdict(plan, residuals, levels):
+    """The run's own rules (``SteadyStateTests`` on the plan's schedule) given the residual and the
+    window levels of each test: ``(verdict, steps done)``, or ``(None, cap)``."""
+    from rotorstudy.solver.steady_state import SteadyStateTests
+
+    tests = SteadyStateTests(plan, 0.0025)
+    done = -1
+    for k, (done, recorded) in enumerate(plan.test_points()):
+        r = residuals(k, done)
+        found = tests.judge(done, recorded, lambda lag: (r, r, levels(k)))[0]
+        if found is not None:
+            return found, done
+    return None, done
+
+
+@pytest.mark.parametrize("decay", [0.05, 0.25, 0.4])
+def test_no_residuals_give_a_verdict_before_its_least_steps(decay):
+    """``least_steps`` is a floor for every verdict, whatever the residuals: a seeded family of
+    residual sequences (decaying from 2 to 1e3 tolerances with time constants of 2-60 test
+    intervals, then stalled or scattered at 0.3-8 tolerances, or growing), fed to the run's own
+    rules on the plans of a speed with a short decay time and two whose planned lag is longer than
+    the record (no chaos test at any), gives no settled or steady_irregular verdict before it, and reaches it (the
+    irregular floor is a bound of the rules, and tight on these plans). The sequences that decay
+    first start the verdict tests before the planned lag is recorded, and some of them end
+    irregular sooner than two horizons after the planned lag's first test, where the count the
+    study recorded before counted from (it exceeded the steps taken at 81 speeds)."""
+    from rotorstudy.solver.steady_state import settling_plan
+
+    plan = settling_plan(build_system(_study_case("linrub_kc_low"), 20100.0), decay_time=decay)
+    tol = 0.0025
+    rng = np.random.default_rng(7)
+    least = {v: plan.least_steps(v) for v in ("settled", "steady_irregular")}
+    ends = {"settled": [], "steady_irregular": []}
+    for _ in range(300):
+        start, tau = tol * 10 ** rng.uniform(0.3, 3.0), rng.uniform(2.0, 60.0)
+        level, scatter, grow = tol * 10 ** rng.uniform(-0.5, 0.9), rng.uniform(0.0, 0.3), rng.random() < 0.1
+        noise = rng.standard_normal(400)
+        wobble = rng.standard_normal((400, 6)) * rng.uniform(0.0, 0.02)
+
+        def residuals(k, done):
+            r = max(start * np.exp(-k / tau), level) * (1.0 + scatter * noise[k % 400])
+            return r * (1.0 + 0.05 * k) if grow else r
+
+        found, done = _first_verdict(plan, residuals, lambda k: wobble[k % 400])
+        if found in ends:
+            ends[found].append(done)
+    for verdict, done in ends.items():
+        assert done, verdict  # the family reaches both verdicts
+        assert min(done) >= least[verdict] > 0, (verdict, min(done), least[verdict])
+    # both floors are reached: by residuals of zero from the first test, and by one of the family
+    assert _first_verdict(plan, lambda k, d: 0.0, lambda k: np.zeros(6)) == ("settled", least["settled"])
+    assert min(ends["steady_irregular"]) == least["steady_irregular"]
+    if plan.first > plan.record:  # the verdict tests can start before the planned lag is recorded
+        # and end a run irregular sooner than two horizons after the planned lag's first test
+        assert min(ends["steady_irregular"]) < plan.min_transient + plan.first + 2 * plan.decay
+
+
 def test_every_speed_not_settled_with_periodic_nodes_is_explained():
     """The explanations table of a synthetic sweep: the periodic_at_nodes and the unsettled speed
     whose nodes are period-n are listed with the coordinate that decided them and every one above

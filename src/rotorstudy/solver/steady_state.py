@@ -134,25 +134,50 @@ class _Plan:
         """The fewest steps at the speed after which :func:`~.operating_point.run_operating_point`
         can end with ``verdict``: the test's own minimum, which a motion at its steady state from
         the speed's first step reaches (a transient adds to it). The run's own tests
-        (:class:`SteadyStateTests`, on the schedule of :meth:`test_points`) are given residuals
-        that never change: zero (settled: at the second test, early or not, after
-        ``min_transient``), or above the tolerance with window levels that never move
-        (steady_irregular: the first verdict test whose horizons are filled); chaotic_state: the
-        chaos test and the record after its start; unsettled: the cap. -1 where the plan cannot
-        give the verdict (chaotic_state without a chaos test, steady_irregular before the cap)."""
+        (:class:`SteadyStateTests`, on the schedule of :meth:`test_points`) given residuals of
+        zero (settled: at the second test, early or not, after ``min_transient``);
+        steady_irregular: the first test whose rules any residuals could pass
+        (:meth:`_least_irregular`, a bound); chaotic_state: the chaos test and the record after
+        its start; unsettled: the cap. -1 where the plan cannot give the verdict (chaotic_state
+        without a chaos test, steady_irregular before the cap)."""
         if verdict == "chaotic_state":
             return self.chaos_start + max(self.record, self.chaos_steps) if self.chaos_start >= 0 else -1
         if verdict not in ("settled", "steady_irregular", "unsettled"):
             raise ValueError(f"verdict {verdict!r}: allowed: one of {', '.join(VERDICTS)}")
         if verdict == "unsettled":
             return max(done for done, _ in self.test_points())
-        residual = 0.0 if verdict == "settled" else 1.0  # against a tolerance of 0.5
-        level = np.zeros(6)  # one node's window levels, never moving
+        if verdict == "steady_irregular":
+            return self._least_irregular()
         tests = SteadyStateTests(self, 0.5)
+        level = np.zeros(6)  # one node's window levels
+        for done, recorded in self.test_points():  # residuals of zero against a tolerance of 0.5
+            if tests.judge(done, recorded, lambda lag: (0.0, 0.0, level))[0] == "settled":
+                return done
+        return -1
+
+    def _least_irregular(self) -> int:
+        """The first test at which :meth:`SteadyStateTests.judge` can say steady_irregular for
+        some sequence of residuals: a verdict test (its planned lag recorded, or the run's own
+        decay seen, which takes four earlier tests in the last half of the run, and the least
+        lag grown with the run recorded), after ``min_transient``, with at least three verdict
+        tests within four horizons before it (the drift line's four points) and one of them two
+        horizons back or more (what the residual must have stalled against). A bound: residuals
+        that decay early enough to start the verdict tests and then stall soon enough to pass
+        there may not exist, so a run can take more; none can take fewer."""
+        seen = []
+        judged = []
         for done, recorded in self.test_points():
-            found = tests.judge(done, recorded, lambda lag: (residual, residual, level))[0]
-            if found is not None:
-                return done if found == verdict else -1
+            recent = sum(1 for d in seen if d >= done // 2)
+            verdict_test = recorded >= self.first or (
+                recent >= 4 and max(self.min_lag, self.grown_lag(done)) <= recorded - self.window)
+            if verdict_test and done - self.record >= self.min_transient:
+                horizon = max(self.decay, done // STATIONARY_FRACTION)
+                span = [d for d in judged if done - 4 * horizon <= d]
+                if len(span) >= 3 and span[0] <= done - 2 * horizon:
+                    return done
+            if verdict_test:
+                judged.append(done)
+            seen.append(done)
         return -1
 
     @property
