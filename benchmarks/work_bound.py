@@ -4,12 +4,13 @@
 
 Reads the gathered sweeps (``<results>/sweeps/*.nc``) and prints, per verdict and per study, the
 time steps integrated against ``least_steps``: the fewest steps after which the test's rules can
-give each speed its verdict (``rotorstudy.solver.steady_state._Plan.least_steps``: the record and the
-lag filled and two tests passed for a settled speed; the look-back of two horizons for a
-steady_irregular one; the chaos test and its record; the cap). That is the work of the same study
-if every motion were at its steady state from its speed's first step: no faster step, shorter
-transient or better continuation can take the study below it without a change of the test's rules
-(its record, lag, horizons or cap). Steps are the same on any machine.
+give each speed its verdict, whatever the motion (``rotorstudy.solver.steady_state._Plan.least_steps``,
+on the run's own schedule of tests: two passing tests after the record and the least lag for a
+settled speed, what a motion steady from its first step takes; for a steady_irregular one the
+first test whose rules any residuals could pass, the verdict tests started by the run's own decay
+and the look-back of two horizons filled; the chaos test and its record; the cap). No faster step,
+shorter transient or better continuation can take the study below it without a change of the
+test's rules (its record, lag, horizons or cap). Steps are the same on any machine.
 """
 from __future__ import annotations
 
@@ -40,7 +41,8 @@ def bound_rows(results: Path) -> tuple:
             steps = ds["steps"].values.ravel()[ok].astype(np.int64)
             least = ds["least_steps"].values.ravel()[ok].astype(np.int64)
         if (least < 0).any() or (least > steps).any():
-            raise SystemExit(f"{f}: least_steps outside 0..steps at {int(((least < 0) | (least > steps)).sum())} speeds")
+            raise SystemExit(f"{f}: least_steps outside 0..steps at {int(((least < 0) | (least > steps)).sum())} speeds "
+                             "(a study from before least_steps followed the run's schedule, 9455b77: run it again)")
         for code, v in enumerate(VERDICTS):
             m = verdict == code
             verdicts[v][0] += int(m.sum())

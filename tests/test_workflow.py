@@ -1,4 +1,5 @@
 """The Snakemake study: a tiny config end to end, the full default config as a dry run, bad config."""
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -414,6 +415,13 @@ def test_example_engine_and_study(tmp_path):
     ds = read_dataset(res / "sweeps" / "rub.nc")
     assert ((0 < ds["least_steps"]) & (ds["least_steps"] <= ds["steps"])).all()
     assert int(ds["least_steps"].sum()) == int(rows["rub"]["least_steps"])
+    # and benchmarks/work_bound.py reads them (it refuses a study whose least exceeds its steps)
+    bound = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "work_bound.py"), "--results", str(res),
+                            "--json", str(tmp_path / "work_bound.json")], capture_output=True, text=True)
+    assert bound.returncode == 0, bound.stdout + bound.stderr
+    total = json.loads((tmp_path / "work_bound.json").read_text())["total"]
+    assert total["steps_million"] * 1e6 == pytest.approx(sum(int(r["steps"]) for r in rows.values()))
+    assert total["least_million"] <= total["steps_million"]
     assert list(ds["node"].values) == [4, 1]
     assert float(ds["rpm"].values[-1]) == 12000.0
 

@@ -161,8 +161,8 @@ def write_steady_states(datasets: dict, path) -> list:
         "the classification calls period-n: periodic_at_nodes), and unsettled at the transient's cap;",
         "and the transient integrated before the record (revolutions of the reference spool: min, quartiles, max);",
         "the work: time steps, Newton updates, link-force evaluations and LU factorizations (the same on any machine),",
-        "and least_steps, the steps the steady-state test's rules require for the same verdicts (a motion steady from",
-        "each speed's first step; -1: not recorded)"])
+        "and least_steps, the fewest steps after which the steady-state test's rules can give the same verdicts, whatever",
+        "the motion (a motion steady from each speed's first step settles after that many; -1: not recorded)"])
     return rows
 
 

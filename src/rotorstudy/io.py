@@ -255,9 +255,9 @@ SWEEP_VARIABLES = {
     "link_evaluations": Variable(("rpm",), "1", "evaluations of all link forces at this speed"),
     "factorizations": Variable(("rpm",), "1", "LU factorizations of the Newton matrix at this speed"),
     "sfd_eps_peak": Variable(("rpm",), "1", "largest SFD eccentricity ratio"),
-    "least_steps": Variable(("rpm",), "1", "the fewest steps at this speed after which the steady-state test can give "
-                                           "its verdict (its rules' minimum, for a motion steady from the first step; "
-                                           "-1: none)"),
+    "least_steps": Variable(("rpm",), "1", "the fewest steps at this speed after which the steady-state test's rules "
+                                           "can give its verdict, whatever the motion (a motion steady from the first "
+                                           "step takes that many to settle; -1: none)"),
 }
 
 #: the work counters of a run (:attr:`rotorstudy.solver.state.Record.work`), one variable each
