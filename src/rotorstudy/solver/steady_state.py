@@ -104,6 +104,23 @@ class _Plan:
         test after ``done`` steps, whatever the decay time."""
         return min(self.lag_unit * math.ceil(done / LAG_GROWTH / self.lag_unit - 1e-9), self.max_lag)
 
+    def least_lag(self, done: int) -> int:
+        """The shortest lag a test after ``done`` steps can compare over: the record less one
+        window (:attr:`min_lag`), grown with the run (:meth:`grown_lag`); an early test's lag, and
+        what :meth:`lag_at` needs where the run's own decay is the shortest."""
+        return max(self.min_lag, self.grown_lag(done))
+
+    def is_verdict_test(self, recorded: int, needed: int, decay_seen: bool) -> bool:
+        """Whether a test with ``recorded`` steps recorded can give any verdict: the planned lag's
+        first test reached, or the run's own decay seen and the lag it needs (``needed``)
+        recorded before the last window; otherwise it is an early test (settled, or nothing)."""
+        return recorded >= self.first or (decay_seen and needed <= recorded - self.window)
+
+    def horizon(self, done: int) -> int:
+        """The stationarity test's horizon after ``done`` steps: the decay time, or an eighth of
+        the run if that is longer (:data:`STATIONARY_FRACTION`)."""
+        return max(self.decay, done // STATIONARY_FRACTION)
+
     def steps_to_next_test(self, recorded: int) -> int:
         """Steps from ``recorded`` recorded steps to the next test: every ``check`` steps from the
         planned first test (:attr:`first`: its lag and window recorded) on, and before it, on the
@@ -167,13 +184,12 @@ class _Plan:
         seen = []
         judged = []
         for done, recorded in self.test_points():
-            recent = sum(1 for d in seen if d >= done // 2)
-            verdict_test = recorded >= self.first or (
-                recent >= 4 and max(self.min_lag, self.grown_lag(done)) <= recorded - self.window)
+            decay_seen = sum(1 for d in seen if d >= done // 2) >= MIN_TREND_POINTS
+            verdict_test = self.is_verdict_test(recorded, self.least_lag(done), decay_seen)
             if verdict_test and done - self.record >= self.min_transient:
-                horizon = max(self.decay, done // STATIONARY_FRACTION)
+                horizon = self.horizon(done)
                 span = [d for d in judged if done - 4 * horizon <= d]
-                if len(span) >= 3 and span[0] <= done - 2 * horizon:
+                if len(span) >= MIN_TREND_POINTS - 1 and span[0] <= done - 2 * horizon:
                     return done
             if verdict_test:
                 judged.append(done)
@@ -419,6 +435,10 @@ DRIFT_RATIO = 3.0
 #: more than DRIFT_RATIO times the scatter about it
 MIN_DECAY = 0.1
 
+#: the fewest tests a trend line (:func:`decaying`, :func:`observed_decay`, :func:`drifting`) is
+#: fitted through
+MIN_TREND_POINTS = 4
+
 
 def _log_trend(times, residuals, tol: float):
     """The least-squares line through the logarithms of the residuals above ``tol``: ``(slope per
@@ -427,7 +447,7 @@ def _log_trend(times, residuals, tol: float):
     y = np.asarray(residuals, float)
     keep = np.isfinite(y) & (y > tol)
     t, y = t[keep], np.log(y[keep])
-    if len(t) < 4 or t[-1] <= t[0]:
+    if len(t) < MIN_TREND_POINTS or t[-1] <= t[0]:
         return None
     x = t - t.mean()
     slope = float(x @ (y - y.mean()) / (x @ x))
@@ -466,7 +486,7 @@ def drifting(times, statistics, tol: float) -> bool:
     """
     t = np.asarray(times, float)
     y = np.asarray(statistics, float)
-    if len(t) < 4 or t[-1] <= t[0]:
+    if len(t) < MIN_TREND_POINTS or t[-1] <= t[0]:
         return True
     x = t - t.mean()
     slope = (x @ (y - y.mean(axis=0))) / (x @ x)
@@ -509,7 +529,7 @@ def _verdict(tests: list, done: int, orbit: float, stats: float, level, plan: _P
         if previous_passed is None:
             previous_passed = bool(tests) and tests[-1][1] <= tol and tests[-1][2] <= tol
         return "settled" if previous_passed else None
-    horizon = max(plan.decay, done // STATIONARY_FRACTION)
+    horizon = plan.horizon(done)
     span = [(d, o, st, lv) for d, o, st, lv in tests if done - 4 * horizon <= d]
     earlier = [(o, st) for d, o, st, _ in span if d <= done - 2 * horizon]
     times = [d for d, *_ in span] + [done]
@@ -527,8 +547,10 @@ class SteadyStateTests:
     plan's schedule (:meth:`_Plan.test_points`): which lag each test compares over, how its
     residuals count and what verdict they give. The residuals themselves come from the caller
     (:func:`~.operating_point.run_operating_point` measures the recorded nodes;
-    :meth:`_Plan.least_steps` gives constant ones), so that the run and its least steps follow
-    one set of rules."""
+    :meth:`_Plan.least_steps` gives zeros for the settled floor), so that the run and its least
+    steps follow one set of rules; the steady_irregular floor (:meth:`_Plan._least_irregular`)
+    counts with the same pieces of the plan (:meth:`_Plan.is_verdict_test`,
+    :meth:`_Plan.least_lag`, :meth:`_Plan.horizon`)."""
 
     def __init__(self, plan: _Plan, tol: float):
         self.plan, self.tol = plan, tol
@@ -553,8 +575,8 @@ class SteadyStateTests:
         recent = [(d, r) for d, r in self.early + [(d, max(o, st)) for d, o, st, _ in self.tests] if d >= done // 2]
         tau = observed_decay([d for d, _ in recent], [r for _, r in recent], tol)
         needed = plan.lag_at(done, tau)
-        verdict_test = recorded >= plan.first or (np.isfinite(tau) and needed <= recorded - plan.window)
-        lag = plan.lag_unit * (min(needed if verdict_test else max(plan.min_lag, plan.grown_lag(done)),
+        verdict_test = plan.is_verdict_test(recorded, needed, bool(np.isfinite(tau)))
+        lag = plan.lag_unit * (min(needed if verdict_test else plan.least_lag(done),
                                    recorded - plan.window) // plan.lag_unit)
         lag = max(plan.min_lag, lag)
         orbit, stats, level = measure(lag)
